@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.25)
+project(rockdem VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ROCKDEM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(ROCKDEM_BUILD_BENCH "Build the Google Benchmark programs in bench/" OFF)
+option(ROCKDEM_OPENMP "Use OpenMP threads in the time step" ON)
+option(ROCKDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ROCKDEM_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+
+include(cmake/Warnings.cmake)
+
+if(ROCKDEM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(tomlplusplus 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+if(ROCKDEM_OPENMP)
+  find_package(OpenMP REQUIRED COMPONENTS CXX)
+endif()
+
+add_subdirectory(src)
+add_subdirectory(apps/rockdem)
+
+if(ROCKDEM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ROCKDEM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,17 @@
+# rockdem_core: the whole library, one static archive; src/ is the include root.
+add_library(rockdem_core STATIC
+  geometry/wall.cpp
+  neighbour/cell_grid.cpp
+  engine/world.cpp
+  io/scenario_file.cpp
+  io/output.cpp
+  scenario/run.cpp
+)
+add_library(rockdem::core ALIAS rockdem_core)
+target_include_directories(rockdem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(rockdem_core PUBLIC ROCKDEM_VERSION="${PROJECT_VERSION}")
+target_link_libraries(rockdem_core PUBLIC fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+if(ROCKDEM_OPENMP)
+  target_link_libraries(rockdem_core PUBLIC OpenMP::OpenMP_CXX)
+endif()
+rockdem_set_warnings(rockdem_core)

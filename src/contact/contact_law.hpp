@@ -1,0 +1,128 @@
+// The elastic perfectly brittle bonded contact, Eqs. (12)-(14), and the compression-only Coulomb contact
+// that replaces it once the bond has broken. Stateless kernels: the caller passes one pair's geometry and
+// its history (state bits, tangential spring), and receives the force on particle i.
+#pragma once
+
+#include <cstdint>
+
+#include "core/vec.hpp"
+#include "model/contact_list.hpp"
+#include "model/material.hpp"
+
+namespace rockdem {
+
+enum class BreakMode : std::uint8_t { None = 0, Tensile = 1, Shear = 2, TensileAndShear = 3 };
+
+/// Geometry of one pair at step n.
+template <int D>
+struct ContactGeometry {
+    Vec<D> normal;            ///< n, unit vector from i towards j (or towards the wall)
+    real distance;            ///< centre distance |x_j - x_i| (wall: centre to surface, signed for planes) [m]
+    real contact_distance;    ///< r_i + r_j (wall: r_i) [m]; overlap = contact_distance - distance
+    Vec<D> tangential_increment;  ///< Delta u_t: relative tangential displacement of j w.r.t. i in the last step [m]
+};
+
+/// What the law returns for one pair.
+template <int D>
+struct ContactResponse {
+    Vec<D> force_on_i{};       ///< F = n F_n + F_T, Eq. (12)
+    real normal_force = 0;     ///< F_n, positive in tension
+    real energy = 0;           ///< elastic energy of the pair's springs
+    BreakMode broke = BreakMode::None;
+    real normal_force_at_break = 0;  ///< trial F_n when the bond broke
+    real shear_force_at_break = 0;   ///< trial |F_T| when the bond broke
+};
+
+/// Bring the stored tangential spring into the current contact plane (the pair may have rotated),
+/// keeping its length.
+template <int D>
+inline Vec<D> rotate_into_contact_plane(const Vec<D>& u, const Vec<D>& n) {
+    const real len2 = norm2(u);
+    if (len2 == 0) return u;
+    Vec<D> v = u - dot(u, n) * n;
+    const real v2 = norm2(v);
+    if (v2 == 0) return Vec<D>{};
+    return v * std::sqrt(len2 / v2);
+}
+
+template <int D>
+inline real spring_energy(const ContactParams& p, real normal_force, const Vec<D>& shear_force) {
+    real e = 0;
+    if (p.normal_stiffness > 0) e += 0.5 * normal_force * normal_force / p.normal_stiffness;
+    if (p.shear_stiffness > 0) e += 0.5 * norm2(shear_force) / p.shear_stiffness;
+    return e;
+}
+
+/// Compression-only normal spring with a tangential spring capped by Coulomb friction mu |F_n|
+/// (the unbonded contact). u_t must already hold this step's increment.
+template <int D>
+inline ContactResponse<D> frictional_contact(const ContactParams& p, const ContactGeometry<D>& g, Vec<D>& shear_displacement,
+                                             std::uint8_t& state) {
+    ContactResponse<D> r;
+    const real overlap = g.contact_distance - g.distance;
+    if (overlap <= 0) {  // apart: no force, and the tangential spring is released
+        shear_displacement = Vec<D>{};
+        state &= std::uint8_t(~kTouching);
+        return r;
+    }
+    state |= kTouching;
+    r.normal_force = -p.normal_stiffness * overlap;  // Eq. (13), compression only
+    Vec<D> shear = p.shear_stiffness * shear_displacement;
+    const real limit = p.friction_coefficient * std::abs(r.normal_force);  // Coulomb
+    const real shear_magnitude = norm(shear);
+    if (shear_magnitude > limit) {  // sliding: the spring is cut back to the friction limit
+        shear = shear * (limit / shear_magnitude);
+        shear_displacement = shear / p.shear_stiffness;
+    }
+    r.force_on_i = r.normal_force * g.normal + shear;
+    r.energy = spring_energy(p, r.normal_force, shear);
+    return r;
+}
+
+/// One pair, bonded or not, Eqs. (13)-(14). A bond breaks at once and for good when the tensile force
+/// exceeds R_n (F_n > R_n) or the shear force exceeds R_t (|F_T| > R_t); the pair then carries the
+/// frictional contact in the same step. bond_length is d0, the centre distance at installation, so that
+/// the normal spring of a bond is unstressed when it is made: u_n = |x_j - x_i| - d0.
+template <int D>
+inline ContactResponse<D> elastic_brittle_contact(const ContactParams& p, const ContactGeometry<D>& g,
+                                                  real bond_length, Vec<D>& shear_displacement, std::uint8_t& state) {
+    shear_displacement = rotate_into_contact_plane(shear_displacement, g.normal);
+    if (state & kFresh)
+        state &= std::uint8_t(~kFresh);
+    else
+        shear_displacement += g.tangential_increment;
+
+    if (state & kBonded) {
+        const real normal_force = p.normal_stiffness * (g.distance - bond_length);  // Eq. (13)
+        const Vec<D> shear = p.shear_stiffness * shear_displacement;                 // Eq. (13)
+        const real shear_magnitude = norm(shear);
+        const bool tensile_break = normal_force > p.bond_tensile_strength;  // Eq. (14)
+        const bool shear_break = shear_magnitude > p.bond_shear_strength;   // Eq. (14)
+        if (!tensile_break && !shear_break) {
+            ContactResponse<D> r;
+            state |= kTouching;
+            r.normal_force = normal_force;
+            r.force_on_i = normal_force * g.normal + shear;
+            r.energy = spring_energy(p, normal_force, shear);
+            return r;
+        }
+        state &= std::uint8_t(~kBonded);
+        ContactResponse<D> r = frictional_contact(p, g, shear_displacement, state);
+        r.broke = tensile_break ? (shear_break ? BreakMode::TensileAndShear : BreakMode::Tensile) : BreakMode::Shear;
+        r.normal_force_at_break = normal_force;
+        r.shear_force_at_break = shear_magnitude;
+        return r;
+    }
+    return frictional_contact(p, g, shear_displacement, state);
+}
+
+inline const char* break_mode_name(BreakMode m) {
+    switch (m) {
+        case BreakMode::Tensile: return "tensile";
+        case BreakMode::Shear: return "shear";
+        case BreakMode::TensileAndShear: return "tensile+shear";
+        default: return "none";
+    }
+}
+
+}  // namespace rockdem

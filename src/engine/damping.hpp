@@ -1,0 +1,36 @@
+// Non-viscous (local) damping, Eqs. (15)-(16). The damping force opposes the velocity with a magnitude
+// alpha times the magnitude of the resultant force. The paper's form uses the vectors as a whole; Cundall's
+// per-component form (PFC's "local damping") applies the same rule to each Cartesian component.
+#pragma once
+
+#include "core/vec.hpp"
+
+namespace rockdem {
+
+enum class DampingForm : std::uint8_t {
+    NonViscous,    ///< Eq. (16): F_damp = -alpha |F| v/|v|
+    PerComponent,  ///< Cundall: F_damp,k = -alpha |F_k| sign(v_k)
+};
+
+/// Eq. (16) for a force (or a torque) F and the current velocity v (or angular velocity).
+template <int D>
+inline Vec<D> damping_force(DampingForm form, real alpha, const Vec<D>& force, const Vec<D>& velocity) {
+    if (alpha == 0) return Vec<D>{};
+    if (form == DampingForm::NonViscous) {
+        const real speed = norm(velocity);
+        if (speed == 0) return Vec<D>{};
+        return velocity * (-alpha * norm(force) / speed);  // Eq. (16)
+    }
+    Vec<D> d{};
+    for (int k = 0; k < D; ++k)
+        if (velocity[k] != 0) d[k] = -alpha * std::abs(force[k]) * (velocity[k] > 0 ? 1.0 : -1.0);
+    return d;
+}
+
+/// The 2D rotational case: the torque and the angular velocity are scalars, and both forms coincide.
+inline real damping_force(DampingForm, real alpha, real torque, real angular_velocity) {
+    if (alpha == 0 || angular_velocity == 0) return 0;
+    return -alpha * std::abs(torque) * (angular_velocity > 0 ? 1.0 : -1.0);  // Eq. (16)
+}
+
+}  // namespace rockdem

@@ -1,0 +1,771 @@
+#include "engine/world.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "engine/time_step.hpp"
+
+namespace rockdem {
+
+namespace {
+
+template <int D>
+Spin<D> zero() {
+    return Spin<D>{};
+}
+
+// Rotate a unit quaternion q = (w, x, y, z) by the incremental rotation vector dtheta of Eq. (9).
+std::array<real, 4> rotate_quaternion(const std::array<real, 4>& q, const Vec3& dtheta) {
+    const real angle = norm(dtheta);
+    if (angle == 0) return q;
+    const real s = std::sin(0.5 * angle) / angle, c = std::cos(0.5 * angle);
+    const std::array<real, 4> r{c, dtheta[0] * s, dtheta[1] * s, dtheta[2] * s};
+    std::array<real, 4> p{r[0] * q[0] - r[1] * q[1] - r[2] * q[2] - r[3] * q[3],
+                          r[0] * q[1] + r[1] * q[0] + r[2] * q[3] - r[3] * q[2],
+                          r[0] * q[2] - r[1] * q[3] + r[2] * q[0] + r[3] * q[1],
+                          r[0] * q[3] + r[1] * q[2] - r[2] * q[1] + r[3] * q[0]};
+    const real len = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2] + p[3] * p[3]);
+    for (real& v : p) v /= len;
+    return p;
+}
+
+}  // namespace
+
+// ======================================================================================================
+// Building the model
+// ======================================================================================================
+
+template <int D>
+Index World<D>::add_material(Material m) {
+    if (find_material(m.name) >= 0) throw InputError("", "materials", "material '" + m.name + "' is defined twice");
+    const Index old_count = Index(materials.size());
+    InteractionTable old = interactions;
+    materials.push_back(std::move(m));
+    interactions.resize(Index(materials.size()));
+    for (Index a = 0; a < old_count; ++a)
+        for (Index b = 0; b < old_count; ++b)
+            if (old.get(a, b).defined) interactions.set(a, b, old.get(a, b));
+    return old_count;
+}
+
+template <int D>
+Index World<D>::find_material(const std::string& name) const {
+    for (std::size_t k = 0; k < materials.size(); ++k)
+        if (materials[k].name == name) return Index(k);
+    return -1;
+}
+
+template <int D>
+Index World<D>::add_particle(const ParticleSpec<D>& spec) {
+    if (!(spec.radius > 0)) throw InputError("", "particles.radius", fmt::format("radius {} must be > 0 m", spec.radius));
+    if (spec.material < 0 || spec.material >= Index(materials.size()))
+        throw InputError("", "particles.material", fmt::format("material index {} is not defined", spec.material));
+    real mass = 0, inertia = 0;
+    disc_or_sphere_mass<D>(materials[spec.material].density, spec.radius, settings.thickness, mass, inertia);
+    auto& p = particles;
+    p.position.push_back(spec.position);
+    p.initial_position.push_back(spec.position);
+    p.velocity.push_back(spec.constraint == Constraint::Fixed ? Vec<D>{} : spec.velocity);
+    p.angular_velocity.push_back(spec.constraint == Constraint::Fixed ? zero<D>() : spec.angular_velocity);
+    if constexpr (D == 2)
+        p.orientation.push_back(0.0);
+    else
+        p.orientation.push_back({1.0, 0.0, 0.0, 0.0});
+    p.radius.push_back(spec.radius);
+    p.mass.push_back(mass);
+    p.inertia.push_back(inertia);
+    p.material.push_back(spec.material);
+    p.constraint.push_back(spec.constraint);
+    p.rotation_locked.push_back(spec.rotation_locked ? 1 : 0);
+    p.prescribed_velocity.push_back(spec.velocity);
+    p.force.push_back({});
+    p.torque.push_back(zero<D>());
+    prepared_ = false;
+    return p.size() - 1;
+}
+
+template <int D>
+Index World<D>::add_wall(Wall<D> wall, std::vector<WallPrimitive<D>> prims, bool closed) {
+    const Index id = Index(walls.size());
+    wall.first_primitive = Index(primitives.size());
+    wall.primitive_count = Index(prims.size());
+    for (auto& pr : prims) {
+        pr.wall = id;
+        if (pr.kind == PrimitiveKind::Plane) pr.normal = pr.normal / norm(pr.normal);
+        primitives.push_back(pr);
+    }
+    if constexpr (D == 2) {
+        bool all_segments = !prims.empty();
+        for (auto& pr : prims) all_segments = all_segments && pr.kind == PrimitiveKind::Segment;
+        if (all_segments) link_polyline(primitives, wall.first_primitive, wall.primitive_count, closed);
+    } else {
+        (void)closed;
+    }
+    walls.push_back(std::move(wall));
+    prepared_ = false;
+    return id;
+}
+
+template <int D>
+Index World<D>::add_plane(const std::string& name, const Vec<D>& point, const Vec<D>& normal, Index material) {
+    WallPrimitive<D> pr;
+    pr.kind = PrimitiveKind::Plane;
+    pr.vertex[0] = point;
+    pr.normal = normal;
+    Wall<D> w;
+    w.name = name;
+    w.material = material;
+    w.centre = point;
+    return add_wall(std::move(w), {pr});
+}
+
+template <int D>
+Index World<D>::add_polyline(const std::string& name, const std::vector<Vec<D>>& points, bool closed,
+                             Index material) {
+    std::vector<WallPrimitive<D>> prims;
+    const std::size_t n = points.size();
+    const std::size_t segments = closed ? n : n - 1;
+    Vec<D> centre{};
+    for (auto& q : points) centre += q / real(n);
+    for (std::size_t k = 0; k < segments; ++k) {
+        WallPrimitive<D> s;
+        s.kind = PrimitiveKind::Segment;
+        s.vertex[0] = points[k];
+        s.vertex[1] = points[(k + 1) % n];
+        prims.push_back(s);
+    }
+    Wall<D> w;
+    w.name = name;
+    w.material = material;
+    w.centre = centre;
+    return add_wall(std::move(w), std::move(prims), closed);
+}
+
+template <int D>
+long World<D>::bond_touching_pairs(real gap_tolerance) {
+    std::vector<std::pair<Index, Index>> pairs;
+    CellGrid<D> grid;
+    grid.find_pairs(particles.position, particles.radius, gap_tolerance, pairs);
+    long made = 0;
+    for (auto [a, b] : pairs) {
+        const ContactParams& p = interactions.get(particles.material[a], particles.material[b]);
+        if (!p.defined || (p.bond_tensile_strength <= 0 && p.bond_shear_strength <= 0)) continue;
+        const real gap = norm(particles.position[b] - particles.position[a]) - particles.radius[a] - particles.radius[b];
+        if (gap > gap_tolerance) continue;
+        add_bond(a, b);
+        ++made;
+    }
+    return made;
+}
+
+template <int D>
+void World<D>::add_bond(Index a, Index b) {
+    if (a == b || a < 0 || b < 0 || a >= particles.size() || b >= particles.size())
+        throw InputError("", "bonds", fmt::format("cannot bond particles {} and {}", a, b));
+    if (a > b) std::swap(a, b);
+    // Keep the list sorted by (i, j): insert in place (bonding happens before the run, not in the step).
+    std::size_t k = 0;
+    while (k < contacts.size() && (contacts.i[k] < a || (contacts.i[k] == a && contacts.j[k] < b))) ++k;
+    if (k < contacts.size() && contacts.i[k] == a && contacts.j[k] == b) {
+        contacts.state[k] |= kBonded | kFresh;
+    } else {
+        ContactList<D> merged;
+        for (std::size_t q = 0; q < k; ++q) merged.push_back_copy(contacts, q);
+        merged.push_back(a, b, interactions.pair_index(particles.material[a], particles.material[b]));
+        merged.state.back() = kBonded | kFresh;
+        for (std::size_t q = k; q < contacts.size(); ++q) merged.push_back_copy(contacts, q);
+        contacts = std::move(merged);
+        k = std::min(k, contacts.size() - 1);
+    }
+    contacts.bond_length[k] = norm(particles.position[b] - particles.position[a]);
+    contacts.shear_displacement[k] = Vec<D>{};
+    prepared_ = false;
+}
+
+// ======================================================================================================
+// Preparing the run
+// ======================================================================================================
+
+template <int D>
+void World<D>::prepare() {
+    if (particles.size() == 0) throw InputError("", "particles", "the model has no particles");
+    if constexpr (D == 2)
+        if (!(settings.thickness > 0))
+            throw InputError("", "simulation.thickness", fmt::format("{} must be > 0 m", settings.thickness));
+    // Every material pair that can meet needs contact parameters.
+    std::set<Index> used;
+    for (Index m : particles.material) used.insert(m);
+    std::set<Index> others = used;
+    for (auto& w : walls) others.insert(w.material);
+    for (Index a : used)
+        for (Index b : others)
+            if (!interactions.get(a, b).defined)
+                throw InputError("", "interactions",
+                                 fmt::format("no contact parameters for materials '{}' and '{}'", materials[a].name,
+                                             materials[b].name));
+    // A wall must not start with a particle centre behind or on it.
+    for (Index p = 0; p < particles.size(); ++p)
+        for (Index q = 0; q < Index(primitives.size()); ++q) {
+            ClosestPoint<D> cp;
+            if (!closest_point_on_primitive(q, particles.position[p], cp)) continue;
+            const auto& pr = primitives[q];
+            const real distance = pr.kind == PrimitiveKind::Plane ? dot(particles.position[p] - pr.vertex[0], pr.normal)
+                                                                  : norm(cp.point - particles.position[p]);
+            if (distance <= 0.0 || (pr.kind == PrimitiveKind::Plane && distance < 0.5 * particles.radius[p]))
+                throw InputError("", "walls." + walls[pr.wall].name,
+                                 fmt::format("particle {} starts inside the wall (centre {:.4g} m from it, radius "
+                                             "{:.4g} m)",
+                                             p, distance, particles.radius[p]));
+        }
+
+    real min_radius = std::numeric_limits<real>::max();
+    for (real r : particles.radius) min_radius = std::min(min_radius, r);
+    skin_ = settings.neighbour_skin > 0 ? settings.neighbour_skin : 0.1 * min_radius;
+    kinetic_energy_h_.assign(std::size_t(particles.size()), 0.0);
+    update_neighbour_list(true);
+
+    const real estimate = critical_time_step();
+    if (settings.auto_time_step) {
+        if (!(settings.time_step_safety > 0 && settings.time_step_safety <= 1))
+            throw InputError("", "simulation.time_step_safety",
+                             fmt::format("{} is outside (0, 1]", settings.time_step_safety));
+        if (!std::isfinite(estimate))
+            throw InputError("", "simulation.time_step", "\"auto\" needs contact stiffnesses > 0 to estimate the step");
+        dt_ = settings.time_step_safety * estimate;
+    } else {
+        if (!(settings.time_step > 0))
+            throw InputError("", "simulation.time_step", fmt::format("{} s must be > 0", settings.time_step));
+        dt_ = settings.time_step;
+        if (dt_ > estimate) {
+            const std::string msg = fmt::format(
+                "{:.4g} s is above the critical time step estimate {:.4g} s (Eqs. 10-11, from the contact "
+                "mass-spring pairs); use a smaller step or \"auto\"",
+                dt_, estimate);
+            if (!settings.allow_unstable_time_step) throw InputError("", "simulation.time_step", msg);
+            notices.push_back("warning: simulation.time_step " + msg + " (forced by allow_unstable_time_step)");
+        }
+    }
+    prepared_ = true;
+}
+
+template <int D>
+real World<D>::critical_time_step() const {
+    const Index n = particles.size();
+    std::vector<PairSide> side(static_cast<std::size_t>(n));
+    std::vector<int> z(std::size_t(n), 0);
+    for (std::size_t k = 0; k < contacts.size(); ++k) ++z[contacts.i[k]], ++z[contacts.j[k]];
+    for (std::size_t k = 0; k < wall_contacts.size(); ++k) ++z[wall_contacts.i[k]];
+    for (Index p = 0; p < n; ++p) {
+        if (particles.constraint[p] != Constraint::Free) continue;  // kinematic: infinite mass
+        const real zp = std::max(1, z[p]);
+        side[p].contacts_per_mass = zp / particles.mass[p];
+        if (!particles.rotation_locked[p])
+            side[p].contacts_per_inertia = zp * particles.radius[p] * particles.radius[p] / particles.inertia[p];
+    }
+    real w2 = 0;
+    for (std::size_t k = 0; k < contacts.size(); ++k) {
+        const ContactParams& p = interactions.by_pair_index(contacts.pair[k]);
+        w2 = std::max(w2, pair_frequency_squared(p.normal_stiffness, p.shear_stiffness, side[contacts.i[k]],
+                                                 side[contacts.j[k]]));
+    }
+    for (std::size_t k = 0; k < wall_contacts.size(); ++k) {
+        const ContactParams& p = interactions.by_pair_index(wall_contacts.pair[k]);
+        w2 = std::max(w2, pair_frequency_squared(p.normal_stiffness, p.shear_stiffness, side[wall_contacts.i[k]], {}));
+    }
+    // A particle with no neighbour yet may still hit something: bound it as one contact with the stiffest
+    // partner its material has.
+    for (Index p = 0; p < n; ++p) {
+        if (z[p] > 0) continue;
+        real kn = 0, kt = 0;
+        for (Index m = 0; m < Index(materials.size()); ++m) {
+            const auto& c = interactions.get(particles.material[p], m);
+            if (c.defined) kn = std::max(kn, c.normal_stiffness), kt = std::max(kt, c.shear_stiffness);
+        }
+        w2 = std::max(w2, pair_frequency_squared(kn, kt, side[p], {}));
+    }
+    return critical_time_step_from(w2);
+}
+
+// ======================================================================================================
+// The time step
+// ======================================================================================================
+
+template <int D>
+void World<D>::step() {
+    if (!prepared_) prepare();
+    begin_step();                  // zero the resultants of this step
+    update_neighbour_list();       // only when something moved more than half the Verlet skin
+    compute_contact_forces();      // Eqs. (12)-(14), each pair into its own slot
+    compute_wall_contact_forces(); // the same law between particles and walls/tools
+    collect_breakage_events();     // the crack log, in contact order
+    gather_forces_per_particle();  // sum the slots per particle, in a fixed order
+    gather_forces_per_wall();      // reaction on each wall or tool: the measured force
+    apply_body_forces();           // gravity
+    integrate();                   // damping (15)-(16), then central differences (4)-(9)
+    move_walls();                  // prescribed wall and tool motion
+    time_ += dt_;
+    ++step_;
+}
+
+template <int D>
+void World<D>::begin_step() {
+    breaks_this_step_ = 0;
+}
+
+template <int D>
+void World<D>::update_neighbour_list(bool force_rebuild) {
+    const Index n = particles.size();
+    if (!force_rebuild) {
+        real max_move2 = 0;
+        bool finite = true;
+        for (Index p = 0; p < n; ++p) {
+            const real d2 = norm2(particles.position[p] - position_at_build_[p]);
+            finite = finite && std::isfinite(d2);
+            max_move2 = std::max(max_move2, d2);
+        }
+        if (!finite) {
+            Index bad = 0;
+            while (bad < n && std::isfinite(norm2(particles.position[bad]))) ++bad;
+            throw RunError(fmt::format(
+                "step {} (t = {:.6g} s): particle {} has a non-finite position; the run went unstable. The time "
+                "step {:.4g} s is likely too large for the contact stiffness (critical estimate {:.4g} s)",
+                step_, time_, bad, dt_, critical_time_step()));
+        }
+        real max_wall_move = 0;
+        for (std::size_t q = 0; q < primitives.size(); ++q)
+            for (int v = 0; v < 3; ++v)
+                max_wall_move = std::max(max_wall_move, norm(primitives[q].vertex[v] - primitive_at_build_[q][v]));
+        const real max_move = std::sqrt(max_move2);
+        if (2 * max_move <= skin_ && max_move + max_wall_move <= skin_) return;
+    }
+    ++rebuilds_;
+
+    // Particle pairs: the grid's candidates, merged with the old list so that each pair keeps its history;
+    // intact bonds stay whatever their gap (a bond is topology).
+    grid_.find_pairs(particles.position, particles.radius, skin_, candidate_pairs_);
+    scratch_.clear();
+    {
+        std::size_t a = 0, b = 0;
+        const auto& old = contacts;
+        auto key_less = [](Index i1, Index j1, Index i2, Index j2) { return i1 < i2 || (i1 == i2 && j1 < j2); };
+        while (a < candidate_pairs_.size() || b < old.size()) {
+            if (a == candidate_pairs_.size() ||
+                (b < old.size() && key_less(old.i[b], old.j[b], candidate_pairs_[a].first, candidate_pairs_[a].second))) {
+                if (old.bonded(b)) scratch_.push_back_copy(old, b);
+                ++b;
+            } else if (b == old.size() ||
+                       key_less(candidate_pairs_[a].first, candidate_pairs_[a].second, old.i[b], old.j[b])) {
+                const auto [i, j] = candidate_pairs_[a];
+                scratch_.push_back(i, j, interactions.pair_index(particles.material[i], particles.material[j]));
+                ++a;
+            } else {
+                scratch_.push_back_copy(old, b);
+                ++a, ++b;
+            }
+        }
+        std::swap(contacts, scratch_);
+    }
+
+    // Particle-wall pairs: every primitive within reach, again keeping history.
+    scratch_.clear();
+    {
+        std::size_t b = 0;
+        const auto& old = wall_contacts;
+        for (Index p = 0; p < n; ++p) {
+            for (Index q = 0; q < Index(primitives.size()); ++q) {
+                ClosestPoint<D> cp;
+                if (!closest_point_on_primitive(q, particles.position[p], cp)) continue;
+                const auto& pr = primitives[q];
+                const real distance = pr.kind == PrimitiveKind::Plane
+                                          ? dot(particles.position[p] - pr.vertex[0], pr.normal)
+                                          : norm(cp.point - particles.position[p]);
+                if (distance >= particles.radius[p] + skin_) continue;
+                while (b < old.size() && (old.i[b] < p || (old.i[b] == p && old.j[b] < q))) ++b;
+                if (b < old.size() && old.i[b] == p && old.j[b] == q)
+                    scratch_.push_back_copy(old, b);
+                else
+                    scratch_.push_back(p, q,
+                                       interactions.pair_index(particles.material[p], walls[pr.wall].material));
+            }
+        }
+        std::swap(wall_contacts, scratch_);
+    }
+
+    position_at_build_ = particles.position;
+    primitive_at_build_.resize(primitives.size());
+    for (std::size_t q = 0; q < primitives.size(); ++q) primitive_at_build_[q] = primitives[q].vertex;
+    rebuild_adjacency();
+    break_mode_.assign(contacts.size(), 0);
+    break_normal_force_.assign(contacts.size(), 0);
+    break_shear_force_.assign(contacts.size(), 0);
+    if (prepared_) check_time_step_after_rebuild();
+}
+
+template <int D>
+void World<D>::rebuild_adjacency() {
+    const Index n = particles.size();
+    adjacency_start_.assign(std::size_t(n) + 1, 0);
+    for (std::size_t k = 0; k < contacts.size(); ++k) ++adjacency_start_[contacts.i[k] + 1], ++adjacency_start_[contacts.j[k] + 1];
+    for (Index p = 0; p < n; ++p) adjacency_start_[p + 1] += adjacency_start_[p];
+    adjacency_.resize(2 * contacts.size());
+    std::vector<Index> fill(adjacency_start_.begin(), adjacency_start_.end() - 1);
+    for (std::size_t k = 0; k < contacts.size(); ++k) {  // increasing k: each particle's entries in contact order
+        adjacency_[fill[contacts.i[k]]++] = Index(2 * k);
+        adjacency_[fill[contacts.j[k]]++] = Index(2 * k + 1);
+    }
+    wall_adjacency_start_.assign(std::size_t(n) + 1, 0);
+    for (std::size_t k = 0; k < wall_contacts.size(); ++k) ++wall_adjacency_start_[wall_contacts.i[k] + 1];
+    for (Index p = 0; p < n; ++p) wall_adjacency_start_[p + 1] += wall_adjacency_start_[p];
+    wall_adjacency_.resize(wall_contacts.size());
+    for (std::size_t k = 0; k < wall_contacts.size(); ++k) wall_adjacency_[k] = Index(k);  // already sorted by particle
+}
+
+template <int D>
+void World<D>::check_time_step_after_rebuild() {
+    const real estimate = critical_time_step();
+    if (settings.auto_time_step) {
+        const real wanted = settings.time_step_safety * estimate;
+        if (wanted < dt_) {
+            notices.push_back(fmt::format("step {}: time step reduced from {:.4g} s to {:.4g} s (more contacts)",
+                                          step_, dt_, wanted));
+            dt_ = wanted;
+        }
+    } else if (dt_ > estimate && !settings.allow_unstable_time_step) {
+        static constexpr const char* kTag = "time step above the estimate";
+        bool told = false;
+        for (auto& s : notices) told = told || s.find(kTag) != std::string::npos;
+        if (!told)
+            notices.push_back(fmt::format("warning: step {}: {} {:.4g} s for the new contacts (dt = {:.4g} s)", step_,
+                                          kTag, estimate, dt_));
+    }
+}
+
+template <int D>
+bool World<D>::closest_point_on_primitive(Index q, const Vec<D>& x, ClosestPoint<D>& cp) const {
+    const auto& pr = primitives[q];
+    switch (pr.kind) {
+        case PrimitiveKind::Plane:
+            cp = {x - dot(x - pr.vertex[0], pr.normal) * pr.normal, Feature::Face};
+            return true;
+        case PrimitiveKind::Segment: {
+            cp = closest_point_on_segment<D>(x, pr.vertex[0], pr.vertex[1]);
+            if constexpr (D == 2) {
+                // A vertex shared by two segments is met once: by the segment whose face region holds the
+                // particle if there is one, otherwise by the lower-numbered of the two segments.
+                if (cp.feature != Feature::Face) {
+                    const Index other = pr.neighbour[cp.feature == Feature::Vertex0 ? 0 : 1];
+                    if (other >= 0) {
+                        const auto& o = primitives[other];
+                        if (closest_point_on_segment<D>(x, o.vertex[0], o.vertex[1]).feature == Feature::Face) return false;
+                        if (other < q) return false;
+                    }
+                }
+            }
+            return true;
+        }
+        case PrimitiveKind::Triangle:
+            if constexpr (D == 3) {
+                cp = closest_point_on_triangle(x, pr.vertex[0], pr.vertex[1], pr.vertex[2]);
+                return true;
+            }
+            return false;
+    }
+    return false;
+}
+
+template <int D>
+void World<D>::compute_contact_forces() {
+    const auto& x = particles.position;
+    const auto& v = particles.velocity;
+    const auto& w = particles.angular_velocity;
+    const auto& r = particles.radius;
+    const long count = long(contacts.size());
+    long breaks = 0;
+#pragma omp parallel for schedule(static) reduction(+ : breaks)
+    for (long kk = 0; kk < count; ++kk) {
+        const std::size_t k = std::size_t(kk);
+        const Index i = contacts.i[k], j = contacts.j[k];
+        const Vec<D> d = x[j] - x[i];
+        const real distance = norm(d);
+        ContactGeometry<D> g;
+        g.distance = distance;
+        g.contact_distance = r[i] + r[j];
+        const std::uint8_t state = contacts.state[k];
+        const bool may_touch = (state & kBonded) || distance < g.contact_distance;
+        if (!may_touch || distance == 0) {  // apart and unbonded: no force, no spring
+            contacts.state[k] = std::uint8_t(state & ~(kTouching | kFresh));
+            contacts.shear_displacement[k] = Vec<D>{};
+            contacts.normal_force[k] = 0;
+            contacts.force[k] = Vec<D>{};
+            contacts.torque_i[k] = Spin<D>{};
+            contacts.torque_j[k] = Spin<D>{};
+            contacts.energy[k] = 0;
+            continue;
+        }
+        g.normal = d / distance;
+        // Contact point: the middle of the overlap (or of the gap of a stretched bond).
+        const real overlap = g.contact_distance - distance;
+        const Vec<D> point = x[i] + (r[i] - 0.5 * overlap) * g.normal;
+        const Vec<D> arm_i = point - x[i], arm_j = point - x[j];
+        // Relative velocity of j with respect to i at the contact point, over the last step (v^(n-1/2)).
+        const Vec<D> relative_velocity = (v[j] + cross(w[j], arm_j)) - (v[i] + cross(w[i], arm_i));
+        const Vec<D> tangential_velocity = relative_velocity - dot(relative_velocity, g.normal) * g.normal;
+        g.tangential_increment = tangential_velocity * dt_;
+
+        std::uint8_t new_state = state;
+        const ContactResponse<D> res = elastic_brittle_contact(interactions.by_pair_index(contacts.pair[k]), g,
+                                                              contacts.bond_length[k], contacts.shear_displacement[k],
+                                                              new_state);
+        contacts.state[k] = new_state;
+        contacts.normal_force[k] = res.normal_force;
+        contacts.force[k] = res.force_on_i;
+        contacts.torque_i[k] = cross(arm_i, res.force_on_i);
+        contacts.torque_j[k] = cross(arm_j, -res.force_on_i);
+        contacts.energy[k] = res.energy;
+        if (res.broke != BreakMode::None) {
+            break_mode_[k] = std::uint8_t(res.broke);
+            break_normal_force_[k] = res.normal_force_at_break;
+            break_shear_force_[k] = res.shear_force_at_break;
+            ++breaks;
+        }
+    }
+    breaks_this_step_ = breaks;
+}
+
+template <int D>
+void World<D>::compute_wall_contact_forces() {
+    const auto& x = particles.position;
+    const auto& v = particles.velocity;
+    const auto& w = particles.angular_velocity;
+    const auto& r = particles.radius;
+    const long count = long(wall_contacts.size());
+#pragma omp parallel for schedule(static)
+    for (long kk = 0; kk < count; ++kk) {
+        const std::size_t k = std::size_t(kk);
+        const Index i = wall_contacts.i[k], q = wall_contacts.j[k];
+        const auto& pr = primitives[q];
+        const auto& wall = walls[pr.wall];
+        ClosestPoint<D> cp;
+        const bool active = closest_point_on_primitive(q, x[i], cp);
+        ContactGeometry<D> g;
+        g.contact_distance = r[i];
+        if (pr.kind == PrimitiveKind::Plane) {
+            g.distance = dot(x[i] - pr.vertex[0], pr.normal);
+            g.normal = -pr.normal;
+        } else {
+            const Vec<D> d = cp.point - x[i];
+            g.distance = norm(d);
+            g.normal = g.distance > 0 ? d / g.distance : Vec<D>{};
+        }
+        if (!active || g.distance >= g.contact_distance || (g.distance <= 0 && pr.kind != PrimitiveKind::Plane)) {
+            wall_contacts.state[k] = std::uint8_t(wall_contacts.state[k] & ~(kTouching | kFresh));
+            wall_contacts.shear_displacement[k] = Vec<D>{};
+            wall_contacts.normal_force[k] = 0;
+            wall_contacts.force[k] = Vec<D>{};
+            wall_contacts.torque_i[k] = Spin<D>{};
+            wall_contacts.torque_j[k] = Spin<D>{};
+            wall_contacts.energy[k] = 0;
+            continue;
+        }
+        const real overlap = g.contact_distance - g.distance;
+        const Vec<D> point = x[i] + (r[i] - 0.5 * overlap) * g.normal;
+        const Vec<D> arm_i = point - x[i];
+        const Vec<D> wall_velocity = wall.velocity + cross(wall.angular_velocity, point - wall.centre);
+        const Vec<D> relative_velocity = wall_velocity - (v[i] + cross(w[i], arm_i));
+        const Vec<D> tangential_velocity = relative_velocity - dot(relative_velocity, g.normal) * g.normal;
+        g.tangential_increment = tangential_velocity * dt_;
+        std::uint8_t new_state = wall_contacts.state[k];
+        const ContactResponse<D> res = elastic_brittle_contact(interactions.by_pair_index(wall_contacts.pair[k]), g, 0.0,
+                                                              wall_contacts.shear_displacement[k], new_state);
+        wall_contacts.state[k] = new_state;
+        wall_contacts.normal_force[k] = res.normal_force;
+        wall_contacts.force[k] = res.force_on_i;
+        wall_contacts.torque_i[k] = cross(arm_i, res.force_on_i);
+        wall_contacts.torque_j[k] = cross(point - wall.centre, -res.force_on_i);
+        wall_contacts.energy[k] = res.energy;
+    }
+}
+
+template <int D>
+void World<D>::collect_breakage_events() {
+    if (breaks_this_step_ == 0) return;
+    for (std::size_t k = 0; k < contacts.size(); ++k) {
+        if (!break_mode_[k]) continue;
+        BondBreak<D> e;
+        e.time = time_;
+        e.step = step_;
+        e.i = contacts.i[k];
+        e.j = contacts.j[k];
+        e.point = contact_point(k);
+        e.mode = BreakMode(break_mode_[k]);
+        e.normal_force = break_normal_force_[k];
+        e.shear_force = break_shear_force_[k];
+        broken_bonds.push_back(e);
+        break_mode_[k] = 0;
+    }
+}
+
+template <int D>
+void World<D>::gather_forces_per_particle() {
+    const Index n = particles.size();
+#pragma omp parallel for schedule(static)
+    for (Index p = 0; p < n; ++p) {
+        Vec<D> f{};
+        Spin<D> t{};
+        for (Index s = adjacency_start_[p]; s < adjacency_start_[p + 1]; ++s) {
+            const Index e = adjacency_[s];
+            const std::size_t k = std::size_t(e >> 1);
+            if (e & 1) {
+                f -= contacts.force[k];
+                t += contacts.torque_j[k];
+            } else {
+                f += contacts.force[k];
+                t += contacts.torque_i[k];
+            }
+        }
+        for (Index s = wall_adjacency_start_[p]; s < wall_adjacency_start_[p + 1]; ++s) {
+            const std::size_t k = std::size_t(wall_adjacency_[s]);
+            f += wall_contacts.force[k];
+            t += wall_contacts.torque_i[k];
+        }
+        particles.force[p] = f;
+        particles.torque[p] = t;
+    }
+}
+
+template <int D>
+void World<D>::gather_forces_per_wall() {
+    for (auto& w : walls) w.force = Vec<D>{}, w.moment = Spin<D>{};
+    for (std::size_t k = 0; k < wall_contacts.size(); ++k) {
+        auto& w = walls[primitives[wall_contacts.j[k]].wall];
+        w.force -= wall_contacts.force[k];
+        w.moment += wall_contacts.torque_j[k];
+    }
+    for (auto& w : walls) w.work -= (dot(w.force, w.velocity) + dot(w.moment, w.angular_velocity)) * dt_;
+}
+
+template <int D>
+void World<D>::apply_body_forces() {
+    if (norm2(settings.gravity) == 0) return;
+    const Index n = particles.size();
+#pragma omp parallel for schedule(static)
+    for (Index p = 0; p < n; ++p) particles.force[p] += particles.mass[p] * settings.gravity;
+}
+
+template <int D>
+void World<D>::integrate() {
+    const Index n = particles.size();
+    const real dt = dt_;
+    const DampingForm form = settings.damping_form;
+#pragma omp parallel for schedule(static)
+    for (Index p = 0; p < n; ++p) {
+        const Vec<D> v_old = particles.velocity[p];
+        const Spin<D> w_old = particles.angular_velocity[p];
+        Vec<D> v_new = v_old;
+        Spin<D> w_new = w_old;
+        switch (particles.constraint[p]) {
+            case Constraint::Fixed:
+                v_new = Vec<D>{}, w_new = Spin<D>{};
+                break;
+            case Constraint::PrescribedVelocity:
+                v_new = particles.prescribed_velocity[p];
+                break;
+            case Constraint::Free: {
+                const Material& mat = materials[particles.material[p]];
+                const Vec<D>& f = particles.force[p];
+                const Vec<D> f_damp = damping_force(form, mat.translational_damping, f, v_old);  // Eq. (16)
+                const Vec<D> acceleration = (f + f_damp) / particles.mass[p];                     // Eqs. (4), (15)
+                v_new = v_old + acceleration * dt;                                                // Eq. (5)
+                if (!particles.rotation_locked[p]) {
+                    const Spin<D>& t = particles.torque[p];
+                    const Spin<D> t_damp = damping_force(form, mat.rotational_damping, t, w_old);   // Eq. (16)
+                    const Spin<D> angular_acceleration = (t + t_damp) * (1.0 / particles.inertia[p]);  // Eq. (7)
+                    w_new = w_old + angular_acceleration * dt;                                      // Eq. (8)
+                }
+                break;
+            }
+        }
+        particles.velocity[p] = v_new;
+        particles.angular_velocity[p] = w_new;
+        particles.position[p] += v_new * dt;  // Eq. (6)
+        const Spin<D> dtheta = w_new * dt;     // Eq. (9)
+        if constexpr (D == 2)
+            particles.orientation[p] += dtheta;
+        else
+            particles.orientation[p] = rotate_quaternion(particles.orientation[p], dtheta);
+        kinetic_energy_h_[p] = 0.5 * particles.mass[p] * dot(v_old, v_new) + 0.5 * particles.inertia[p] * dot(w_old, w_new);
+    }
+}
+
+template <int D>
+void World<D>::move_walls() {
+    for (auto& w : walls) {
+        const Vec<D> shift = w.velocity * dt_;
+        const Spin<D> rotation = w.angular_velocity * dt_;
+        for (Index q = w.first_primitive; q < w.first_primitive + w.primitive_count; ++q)
+            move_primitive(primitives[q], w.centre, rotation, shift);
+        w.centre += shift;
+        w.displacement += shift;
+    }
+}
+
+// ======================================================================================================
+// Observables
+// ======================================================================================================
+
+template <int D>
+real World<D>::kinetic_energy() const {
+    real e = 0;
+    for (real k : kinetic_energy_h_) e += k;
+    return e;
+}
+
+template <int D>
+real World<D>::elastic_energy() const {
+    real e = 0;
+    for (real k : contacts.energy) e += k;
+    for (real k : wall_contacts.energy) e += k;
+    return e;
+}
+
+template <int D>
+long World<D>::touching_contact_count() const {
+    long c = 0;
+    for (std::size_t k = 0; k < contacts.size(); ++k) c += contacts.touching(k) ? 1 : 0;
+    return c;
+}
+
+template <int D>
+long World<D>::intact_bond_count() const {
+    long c = 0;
+    for (std::size_t k = 0; k < contacts.size(); ++k) c += contacts.bonded(k) ? 1 : 0;
+    return c;
+}
+
+template <int D>
+std::vector<int> World<D>::intact_bonds_per_particle() const {
+    std::vector<int> c(std::size_t(particles.size()), 0);
+    for (std::size_t k = 0; k < contacts.size(); ++k)
+        if (contacts.bonded(k)) ++c[contacts.i[k]], ++c[contacts.j[k]];
+    return c;
+}
+
+template <int D>
+Vec<D> World<D>::contact_point(std::size_t k) const {
+    const Index i = contacts.i[k], j = contacts.j[k];
+    const Vec<D> d = particles.position[j] - particles.position[i];
+    const real distance = norm(d);
+    if (distance == 0) return particles.position[i];
+    const real overlap = particles.radius[i] + particles.radius[j] - distance;
+    return particles.position[i] + (particles.radius[i] - 0.5 * overlap) * (d / distance);
+}
+
+template class World<2>;
+template class World<3>;
+
+}  // namespace rockdem

@@ -1,0 +1,157 @@
+// World<D>: the particles, their contacts, the walls and the materials of one simulation, and the time step
+// that advances them (World::step, read top to bottom). D = 2 for discs (per metre of thickness), 3 for
+// spheres; one code path for both.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "contact/contact_law.hpp"
+#include "core/vec.hpp"
+#include "engine/damping.hpp"
+#include "geometry/wall.hpp"
+#include "model/contact_list.hpp"
+#include "model/material.hpp"
+#include "model/particles.hpp"
+#include "neighbour/cell_grid.hpp"
+
+namespace rockdem {
+
+template <int D>
+struct WorldSettings {
+    real thickness = 1.0;          ///< out-of-plane thickness of a disc [m] (2D only; per metre by default)
+    Vec<D> gravity{};              ///< [m/s^2]
+    bool auto_time_step = true;    ///< dt = time_step_safety x the critical time step estimate
+    real time_step = 0;            ///< fixed dt [s] when auto_time_step is false
+    real time_step_safety = 0.8;   ///< fraction of the estimate used by the automatic step, in (0, 1]
+    bool allow_unstable_time_step = false;  ///< accept a fixed dt above the estimate (with a warning)
+    DampingForm damping_form = DampingForm::NonViscous;
+    real neighbour_skin = 0;       ///< Verlet skin [m]; 0: 0.1 x the smallest radius
+};
+
+/// A particle to add; its mass and inertia follow from the material's density (and the 2D thickness).
+template <int D>
+struct ParticleSpec {
+    Vec<D> position{};
+    Vec<D> velocity{};          ///< taken as v^(-1/2), the first half-step velocity of Eq. (5)
+    Spin<D> angular_velocity{}; ///< taken as w^(-1/2)
+    real radius = 0;
+    Index material = 0;
+    Constraint constraint = Constraint::Free;
+    bool rotation_locked = false;
+};
+
+/// One broken bond, as recorded in the crack log.
+template <int D>
+struct BondBreak {
+    real time = 0;
+    long step = 0;
+    Index i = 0, j = 0;
+    Vec<D> point{};            ///< contact point [m]
+    BreakMode mode = BreakMode::None;
+    real normal_force = 0;     ///< trial F_n at the break, positive in tension [N] (2D: N/m)
+    real shear_force = 0;      ///< trial |F_T| at the break [N] (2D: N/m)
+};
+
+template <int D>
+class World {
+public:
+    WorldSettings<D> settings;
+    ParticleStore<D> particles;
+    std::vector<Material> materials;
+    InteractionTable interactions;
+    std::vector<Wall<D>> walls;
+    std::vector<WallPrimitive<D>> primitives;  ///< all walls' primitives, in wall order
+    ContactList<D> contacts;                   ///< particle-particle pairs, sorted by (i, j)
+    ContactList<D> wall_contacts;              ///< particle-primitive pairs, sorted by (particle, primitive)
+    std::vector<BondBreak<D>> broken_bonds;    ///< every bond break so far, in the order they happened
+    std::vector<std::string> notices;          ///< warnings for the user (time step changes, forced steps)
+
+    // ---- building the model -------------------------------------------------------------------------
+    Index add_material(Material m);
+    Index find_material(const std::string& name) const;  ///< -1 if unknown
+    void set_interaction(Index a, Index b, const ContactParams& p) { interactions.set(a, b, p); }
+    Index add_particle(const ParticleSpec<D>& spec);
+    /// A wall from its primitives (their `wall` fields are set here). A chain of 2D segments is linked so
+    /// that a particle at a shared vertex meets it once; `closed` also links the last segment to the first.
+    Index add_wall(Wall<D> wall, std::vector<WallPrimitive<D>> prims, bool closed = false);
+    Index add_plane(const std::string& name, const Vec<D>& point, const Vec<D>& normal, Index material);
+    Index add_polyline(const std::string& name, const std::vector<Vec<D>>& points, bool closed, Index material);
+    /// Bond every particle pair whose gap |x_j - x_i| - r_i - r_j is at most gap_tolerance [m] and whose
+    /// material pair has a bond strength. Each bond is installed stress-free (d0 = current distance).
+    /// Returns the number of bonds made.
+    long bond_touching_pairs(real gap_tolerance);
+    /// Bond one pair explicitly (stress-free at the current positions).
+    void add_bond(Index i, Index j);
+
+    // ---- running ------------------------------------------------------------------------------------
+    /// Check the model, build the contact list and fix the time step. Throws InputError when the model is
+    /// inconsistent or the fixed time step is above the critical estimate (unless allowed).
+    void prepare();
+    /// One time step of the central-difference scheme, Eqs. (4)-(9).
+    void step();
+    void run(long steps) {
+        for (long s = 0; s < steps; ++s) step();
+    }
+
+    real time() const { return time_; }
+    long step_count() const { return step_; }
+    real time_step() const { return dt_; }
+    /// Critical time step estimate (10)-(11) from the current candidate contact pairs.
+    real critical_time_step() const;
+
+    // ---- observables (of the last step n: forces at x^n) --------------------------------------------
+    /// sum 1/2 m v^(n-1/2).v^(n+1/2) + 1/2 I w^(n-1/2).w^(n+1/2): with U(x^n), exactly conserved by the scheme.
+    real kinetic_energy() const;
+    real elastic_energy() const;   ///< U(x^n): energy in all contact springs [J] (2D: J/m)
+    long touching_contact_count() const;   ///< particle-particle pairs carrying force (bonded or compressed)
+    long intact_bond_count() const;
+    long broken_bond_count() const { return long(broken_bonds.size()); }
+    std::vector<int> intact_bonds_per_particle() const;
+    /// Contact point of particle pair k at the current positions.
+    Vec<D> contact_point(std::size_t k) const;
+    long neighbour_rebuilds() const { return rebuilds_; }
+
+private:
+    void begin_step();
+    void update_neighbour_list(bool force_rebuild = false);
+    void compute_contact_forces();
+    void compute_wall_contact_forces();
+    void collect_breakage_events();
+    void gather_forces_per_particle();
+    void gather_forces_per_wall();
+    void apply_body_forces();
+    void integrate();
+    void move_walls();
+
+    void rebuild_adjacency();
+    void check_time_step_after_rebuild();
+    real wall_contact_geometry(std::size_t k, ContactGeometry<D>& g, Vec<D>& point, bool& active) const;
+    bool closest_point_on_primitive(Index prim, const Vec<D>& x, ClosestPoint<D>& cp) const;
+
+    real dt_ = 0;
+    real time_ = 0;
+    long step_ = 0;
+    bool prepared_ = false;
+    real skin_ = 0;
+    long rebuilds_ = 0;
+    CellGrid<D> grid_;
+    std::vector<std::pair<Index, Index>> candidate_pairs_;
+    ContactList<D> scratch_;
+    std::vector<Vec<D>> position_at_build_;
+    std::vector<std::array<Vec<D>, 3>> primitive_at_build_;
+    // CSR adjacency: for particle p, entries [adjacency_start_[p], adjacency_start_[p+1]) of adjacency_:
+    // 2k for particle pair k with p as i, 2k+1 with p as j; then wall pairs in wall_adjacency_.
+    std::vector<Index> adjacency_start_, adjacency_;
+    std::vector<Index> wall_adjacency_start_, wall_adjacency_;
+    std::vector<std::uint8_t> break_mode_;   ///< per particle pair: BreakMode of this step
+    std::vector<real> break_normal_force_, break_shear_force_;
+    long breaks_this_step_ = 0;
+    std::vector<real> kinetic_energy_h_;     ///< per particle, of the last step
+};
+
+extern template class World<2>;
+extern template class World<3>;
+
+}  // namespace rockdem

@@ -1,0 +1,100 @@
+#include "io/output.hpp"
+
+#include <fmt/format.h>
+#include <fmt/os.h>
+
+#include "core/error.hpp"
+
+namespace rockdem {
+
+namespace {
+const char* kAxis[3] = {"x", "y", "z"};
+
+std::ofstream open_or_throw(const std::string& path) {
+    std::ofstream out(path);
+    if (!out) throw RunError("cannot write " + path);
+    return out;
+}
+}  // namespace
+
+template <int D>
+HistoryWriter<D>::HistoryWriter(const std::string& path, const World<D>& world) : out_(open_or_throw(path)) {
+    out_ << "time [s],step,kinetic_energy [" << energy_unit<D>() << "],elastic_energy [" << energy_unit<D>()
+         << "],contacts,intact_bonds,broken_bonds";
+    for (const auto& w : world.walls) {
+        for (int k = 0; k < D; ++k) out_ << ',' << w.name << "_force_" << kAxis[k] << " [" << force_unit<D>() << ']';
+        if constexpr (D == 2)
+            out_ << ',' << w.name << "_moment [" << moment_unit<D>() << ']';
+        else
+            for (int k = 0; k < 3; ++k) out_ << ',' << w.name << "_moment_" << kAxis[k] << " [" << moment_unit<D>() << ']';
+        for (int k = 0; k < D; ++k) out_ << ',' << w.name << "_displacement_" << kAxis[k] << " [m]";
+        out_ << ',' << w.name << "_work [" << energy_unit<D>() << ']';
+    }
+    out_ << '\n';
+}
+
+template <int D>
+void HistoryWriter<D>::write_row(const World<D>& world) {
+    std::string row = fmt::format("{:.9g},{},{:.9g},{:.9g},{},{},{}", world.time(), world.step_count(), world.kinetic_energy(),
+                                  world.elastic_energy(), world.touching_contact_count(), world.intact_bond_count(),
+                                  world.broken_bond_count());
+    for (const auto& w : world.walls) {
+        for (int k = 0; k < D; ++k) row += fmt::format(",{:.9g}", w.force[k]);
+        if constexpr (D == 2)
+            row += fmt::format(",{:.9g}", w.moment);
+        else
+            for (int k = 0; k < 3; ++k) row += fmt::format(",{:.9g}", w.moment[k]);
+        for (int k = 0; k < D; ++k) row += fmt::format(",{:.9g}", w.displacement[k]);
+        row += fmt::format(",{:.9g}", w.work);
+    }
+    out_ << row << '\n';
+}
+
+template <int D>
+void write_particles_csv(const std::string& path, const World<D>& world) {
+    std::ofstream out = open_or_throw(path);
+    out << "id";
+    for (int k = 0; k < D; ++k) out << ',' << kAxis[k] << " [m]";
+    for (int k = 0; k < D; ++k) out << ",v" << kAxis[k] << " [m/s]";
+    if constexpr (D == 2)
+        out << ",wz [rad/s]";
+    else
+        out << ",wx [rad/s],wy [rad/s],wz [rad/s]";
+    out << ",radius [m],intact_bonds\n";
+    const auto bonds = world.intact_bonds_per_particle();
+    const auto& p = world.particles;
+    for (Index i = 0; i < p.size(); ++i) {
+        std::string row = fmt::format("{}", i);
+        for (int k = 0; k < D; ++k) row += fmt::format(",{:.12g}", p.position[i][k]);
+        for (int k = 0; k < D; ++k) row += fmt::format(",{:.9g}", p.velocity[i][k]);
+        if constexpr (D == 2)
+            row += fmt::format(",{:.9g}", p.angular_velocity[i]);
+        else
+            for (int k = 0; k < 3; ++k) row += fmt::format(",{:.9g}", p.angular_velocity[i][k]);
+        row += fmt::format(",{:.9g},{}\n", p.radius[i], bonds[i]);
+        out << row;
+    }
+}
+
+template <int D>
+void write_broken_bonds_csv(const std::string& path, const World<D>& world) {
+    std::ofstream out = open_or_throw(path);
+    out << "time [s],step,particle_i,particle_j";
+    for (int k = 0; k < D; ++k) out << ',' << kAxis[k] << " [m]";
+    out << ",mode,normal_force [" << force_unit<D>() << "],shear_force [" << force_unit<D>() << "]\n";
+    for (const auto& e : world.broken_bonds) {
+        std::string row = fmt::format("{:.9g},{},{},{}", e.time, e.step, e.i, e.j);
+        for (int k = 0; k < D; ++k) row += fmt::format(",{:.9g}", e.point[k]);
+        row += fmt::format(",{},{:.9g},{:.9g}\n", break_mode_name(e.mode), e.normal_force, e.shear_force);
+        out << row;
+    }
+}
+
+template class HistoryWriter<2>;
+template class HistoryWriter<3>;
+template void write_particles_csv<2>(const std::string&, const World<2>&);
+template void write_particles_csv<3>(const std::string&, const World<3>&);
+template void write_broken_bonds_csv<2>(const std::string&, const World<2>&);
+template void write_broken_bonds_csv<3>(const std::string&, const World<3>&);
+
+}  // namespace rockdem

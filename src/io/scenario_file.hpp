@@ -1,0 +1,38 @@
+// Scenario files (TOML): everything a run needs, read into a World<2> or World<3> with every key checked
+// for presence, type and range. Unknown keys are errors (with a "did you mean"), so a typo never becomes a
+// silent default. The keys are documented in docs/scenario_format.md.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "engine/world.hpp"
+
+namespace rockdem {
+
+/// How long to run and how often to record.
+struct RunControl {
+    long steps = -1;          ///< number of steps, or -1 when `duration` is given
+    real duration = -1;       ///< simulated time [s], or -1 when `steps` is given
+    long output_interval = 100;  ///< steps between rows of history.csv
+};
+
+struct Scenario {
+    std::string file;         ///< where it was read from ("" for a built-in or in-memory scenario)
+    std::string name;         ///< scenario name (file stem by default)
+    int dimension = 2;
+    RunControl control;
+    std::variant<std::unique_ptr<World<2>>, std::unique_ptr<World<3>>> world;
+    long bonds_installed = 0;
+};
+
+/// Read a scenario from TOML text. `overrides` are "section.key=value" strings applied before reading
+/// (value in TOML syntax). Throws InputError naming the file, line and key.
+Scenario read_scenario(const std::string& text, const std::string& file_name,
+                       const std::vector<std::string>& overrides = {});
+/// Read a scenario file from disk (InputError if it cannot be read).
+Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides = {});
+
+}  // namespace rockdem

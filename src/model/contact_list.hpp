@@ -1,0 +1,61 @@
+// The persistent contact list: one flat structure of arrays, one slot per candidate pair, sorted by key
+// (i, j). A slot keeps its pair's history between steps (bond, tangential spring) and receives that pair's
+// force every step, so that the forces can be summed per particle in a fixed order (deterministic for any
+// thread count). Particle-particle pairs and particle-wall pairs live in two lists of the same type; for a
+// wall pair, j is the index of the wall primitive.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/vec.hpp"
+
+namespace rockdem {
+
+/// Bits of ContactList::state.
+enum ContactStateBits : std::uint8_t {
+    kBonded = 1,    ///< the cohesive bond of Eq. (13)-(14) is intact
+    kFresh = 2,     ///< the pair's reference state is the current one: skip the next tangential increment
+    kTouching = 4,  ///< the pair carried a force in the last step (bonded, or in compressive contact)
+};
+
+template <int D>
+struct ContactList {
+    std::vector<Index> i;                  ///< first particle (i < j for particle pairs)
+    std::vector<Index> j;                  ///< second particle, or the wall primitive
+    std::vector<std::int32_t> pair;        ///< index of the material pair in the InteractionTable
+    std::vector<std::uint8_t> state;       ///< ContactStateBits
+    std::vector<real> bond_length;         ///< d0: centre distance when the bond was installed [m]
+    std::vector<Vec<D>> shear_displacement;///< u_t, accumulated incrementally in the contact plane [m]
+    std::vector<real> normal_force;        ///< F_n, positive in tension [N] (2D: N/m), Eq. (12)
+    std::vector<Vec<D>> force;             ///< F = n F_n + F_T acting on i (j receives -F) [N] (2D: N/m)
+    std::vector<Spin<D>> torque_i;         ///< (c - x_i) x F [N m]
+    std::vector<Spin<D>> torque_j;         ///< (c - x_j) x (-F); for a wall, about the wall's reference point
+    std::vector<real> energy;              ///< elastic energy stored in the pair's springs [J] (2D: J/m)
+
+    std::size_t size() const { return i.size(); }
+    bool bonded(std::size_t k) const { return state[k] & kBonded; }
+    bool touching(std::size_t k) const { return state[k] & kTouching; }
+
+    void clear() { resize(0); }
+    void resize(std::size_t n) {
+        i.resize(n), j.resize(n), pair.resize(n), state.resize(n), bond_length.resize(n);
+        shear_displacement.resize(n), normal_force.resize(n), force.resize(n), torque_i.resize(n);
+        torque_j.resize(n), energy.resize(n);
+    }
+    /// Append a fresh slot with no history.
+    void push_back(Index a, Index b, std::int32_t pair_index) {
+        i.push_back(a), j.push_back(b), pair.push_back(pair_index), state.push_back(0), bond_length.push_back(0);
+        shear_displacement.push_back({}), normal_force.push_back(0), force.push_back({});
+        torque_i.push_back({}), torque_j.push_back({}), energy.push_back(0);
+    }
+    /// Append slot k of another list, with all its history.
+    void push_back_copy(const ContactList& o, std::size_t k) {
+        i.push_back(o.i[k]), j.push_back(o.j[k]), pair.push_back(o.pair[k]), state.push_back(o.state[k]);
+        bond_length.push_back(o.bond_length[k]), shear_displacement.push_back(o.shear_displacement[k]);
+        normal_force.push_back(o.normal_force[k]), force.push_back(o.force[k]);
+        torque_i.push_back(o.torque_i[k]), torque_j.push_back(o.torque_j[k]), energy.push_back(o.energy[k]);
+    }
+};
+
+}  // namespace rockdem

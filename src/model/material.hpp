@@ -1,0 +1,51 @@
+// Materials and the contact parameters of each pair of materials (rock-rock, tool-rock, ...).
+// Units are SI. In 2D everything is per metre of out-of-plane thickness: a stiffness k is (N/m)/m = Pa,
+// a strength R is N/m, a force is N/m (the paper's k = 20 GPa, R_n = 0.1 MN/m). In 3D, k is N/m and R is N.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/vec.hpp"
+
+namespace rockdem {
+
+struct Material {
+    std::string name;
+    real density = 2500.0;               ///< rho [kg/m^3]
+    real translational_damping = 0.0;    ///< alpha^t of Eq. (16), in [0, 1)
+    real rotational_damping = 0.0;       ///< alpha^r of Eq. (16), in [0, 1)
+};
+
+/// The elastic perfectly brittle contact of Eqs. (13)-(14), with Coulomb friction once unbonded.
+/// One spring per contact: k_n is the stiffness of the contact itself, not of each particle in series.
+struct ContactParams {
+    real normal_stiffness = 0.0;       ///< k_n [N/m] (2D: Pa = N/m per m), Eq. (13)
+    real shear_stiffness = 0.0;        ///< k_t [N/m] (2D: Pa), Eq. (13)
+    real friction_coefficient = 0.0;   ///< mu, Coulomb friction of unbonded contacts
+    real bond_tensile_strength = 0.0;  ///< R_n [N] (2D: N/m), Eq. (14)
+    real bond_shear_strength = 0.0;    ///< R_t [N] (2D: N/m), Eq. (14)
+    bool defined = false;              ///< set by InteractionTable::set
+};
+
+/// Contact parameters per unordered pair of materials, indexed by material index.
+class InteractionTable {
+public:
+    void resize(int material_count) { n_ = material_count; table_.assign(std::size_t(n_) * n_, ContactParams{}); }
+    int material_count() const { return n_; }
+    void set(int a, int b, ContactParams p) {
+        p.defined = true;
+        table_[index(a, b)] = p;
+        table_[index(b, a)] = p;
+    }
+    const ContactParams& get(int a, int b) const { return table_[index(a, b)]; }
+    int pair_index(int a, int b) const { return int(index(a, b)); }
+    const ContactParams& by_pair_index(int k) const { return table_[std::size_t(k)]; }
+
+private:
+    std::size_t index(int a, int b) const { return std::size_t(a) * n_ + b; }
+    int n_ = 0;
+    std::vector<ContactParams> table_;
+};
+
+}  // namespace rockdem

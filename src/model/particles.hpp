@@ -1,0 +1,55 @@
+// The particle store: rigid discs (2D, per metre of thickness) or spheres (3D) as arrays (structure of
+// arrays), indexed 0..size()-1. Velocities are the half-step velocities of the central-difference scheme,
+// Eqs. (4)-(9): between steps n-1 and n the store holds x^n, v^(n-1/2) and w^(n-1/2).
+#pragma once
+
+#include <cstdint>
+#include <numbers>
+#include <vector>
+
+#include "core/vec.hpp"
+
+namespace rockdem {
+
+/// How a particle moves: by Eq. (3), not at all, or at a prescribed velocity.
+enum class Constraint : std::uint8_t { Free = 0, Fixed = 1, PrescribedVelocity = 2 };
+
+/// Orientation: the total rotation angle in 2D [rad]; a unit quaternion (w, x, y, z) in 3D.
+template <int D>
+using Orientation = std::conditional_t<D == 2, real, std::array<real, 4>>;
+
+template <int D>
+struct ParticleStore {
+    std::vector<Vec<D>> position;            ///< x^n [m]
+    std::vector<Vec<D>> velocity;            ///< v^(n-1/2) [m/s]
+    std::vector<Spin<D>> angular_velocity;   ///< w^(n-1/2) [rad/s]
+    std::vector<Orientation<D>> orientation; ///< total rotation, updated with the increments of Eq. (9)
+    std::vector<real> radius;                ///< r [m]
+    std::vector<real> mass;                  ///< m [kg] (2D: kg/m)
+    std::vector<real> inertia;               ///< I about the centre [kg m^2] (2D: kg m^2/m)
+    std::vector<std::int32_t> material;      ///< index into World::materials
+    std::vector<Constraint> constraint;
+    std::vector<std::uint8_t> rotation_locked;  ///< 1: the angular velocity stays at its value (a DOF constraint)
+    std::vector<Vec<D>> prescribed_velocity;    ///< used when constraint == PrescribedVelocity [m/s]
+    std::vector<Vec<D>> force;               ///< F^n, resultant force of Eq. (3) before damping [N] (2D: N/m)
+    std::vector<Spin<D>> torque;             ///< T^n, resultant moment [N m] (2D: N m/m)
+    std::vector<Vec<D>> initial_position;    ///< x^0, for displacements in the output [m]
+
+    Index size() const { return Index(position.size()); }
+};
+
+/// Mass and moment of inertia of one particle. 2D disc of thickness t: m = rho pi r^2 t, I = m r^2 / 2.
+/// 3D sphere: m = 4/3 rho pi r^3, I = 2/5 m r^2.
+template <int D>
+inline void disc_or_sphere_mass(real density, real radius, real thickness, real& mass, real& inertia) {
+    if constexpr (D == 2) {
+        mass = density * std::numbers::pi * radius * radius * thickness;
+        inertia = 0.5 * mass * radius * radius;
+    } else {
+        (void)thickness;
+        mass = density * 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
+        inertia = 0.4 * mass * radius * radius;
+    }
+}
+
+}  // namespace rockdem

@@ -1,0 +1,27 @@
+// Running a scenario: step the world for the requested time, write the outputs into a folder, and
+// summarise the run in summary.json.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "io/scenario_file.hpp"
+
+namespace rockdem {
+
+struct RunOptions {
+    std::string out_dir = "runs/scenario";
+    bool quiet = false;
+    /// Called every few seconds of wall time with (simulated time, steps done, steps total).
+    std::function<void(real, long, long)> progress;
+    /// Polled between steps; true stops the run cleanly (outputs are still written).
+    std::function<bool()> stop_requested;
+};
+
+/// Runs the scenario to its end and writes summary.json, history.csv, particles.csv, broken_bonds.csv.
+/// Returns the summary. Throws RunError when the run goes unstable (the outputs so far are written first).
+nlohmann::json run_scenario(Scenario& scenario, const RunOptions& options);
+
+}  // namespace rockdem
