@@ -15,6 +15,7 @@ add_executable(rockdem_tests
   neighbour/test_cell_grid.cpp        # P16
   geometry/test_wall.cpp
   io/test_scenario_file.cpp
+  analysis/test_analytical.cpp
 )
 target_link_libraries(rockdem_tests PRIVATE rockdem::core GTest::gtest_main)
 target_include_directories(rockdem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

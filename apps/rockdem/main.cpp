@@ -7,6 +7,9 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <nlohmann/json.hpp>
+
+#include "analysis/analytical.hpp"
 #include "core/error.hpp"
 #include "io/scenario_file.hpp"
 #include "scenario/run.hpp"
@@ -30,6 +33,31 @@ int main(int argc, char** argv) {
     run->add_option("--set", overrides, "Override a key: section.key=value (TOML value), repeatable");
     run->add_flag("--quiet", quiet, "No progress output");
 
+    // rockdem formula evans|nishimatsu: the analytical cutting forces, Eqs. (1) and (2).
+    auto* formula = app.add_subcommand("formula", "Analytical cutting force: Evans (1) or Nishimatsu (2), SI units, angles in degrees");
+    formula->require_subcommand(1);
+    bool as_json = false;
+    double tensile = 0, compressive = 0, shear = 0, depth = 0, width = 1.0, rake = 0, phi_deg = -1, phi_rt_deg = -1,
+           mu_rt = -1, n_factor = 1.0;
+    std::string phi_from = "paper";
+    auto* evans = formula->add_subcommand("evans", "Evans (1965): F_c = 2 sigma_t d w sin(theta)/(1 - sin(theta)), theta = (90 - alpha)/2");
+    evans->add_option("--tensile-strength", tensile, "sigma_t [Pa]")->required()->check(CLI::PositiveNumber);
+    auto* nishimatsu = formula->add_subcommand("nishimatsu", "Nishimatsu (1972): F = 2 tau_u d w cos(phi)/((n+1)(1 - sin(phi_rt + phi - alpha)))");
+    nishimatsu->add_option("--shear-strength", shear, "tau_u [Pa] (default: from sigma_c and sigma_t, the paper's approximation)")->check(CLI::PositiveNumber);
+    nishimatsu->add_option("--compressive-strength", compressive, "sigma_c [Pa]")->check(CLI::PositiveNumber);
+    nishimatsu->add_option("--tensile-strength", tensile, "sigma_t [Pa]")->check(CLI::PositiveNumber);
+    nishimatsu->add_option("--friction-angle", phi_deg, "phi, internal friction angle [deg] (default: derived, see --phi-from)")->check(CLI::Range(0.0, 89.0));
+    nishimatsu->add_option("--phi-from", phi_from, "how to derive phi when not given: paper (arctan formula, 48.45 deg for the paper's rock) or mohr-coulomb")->check(CLI::IsMember({"paper", "mohr-coulomb"}));
+    auto* phirt = nishimatsu->add_option("--rock-tool-friction-angle", phi_rt_deg, "phi_rt [deg]")->check(CLI::Range(0.0, 89.0));
+    nishimatsu->add_option("--rock-tool-friction", mu_rt, "mu_rt: phi_rt = atan(mu_rt)")->check(CLI::NonNegativeNumber)->excludes(phirt);
+    nishimatsu->add_option("--stress-distribution-factor", n_factor, "n (default 1)")->check(CLI::NonNegativeNumber);
+    for (auto* f : {evans, nishimatsu}) {
+        f->add_option("--depth", depth, "depth of cut d [m]")->required()->check(CLI::PositiveNumber);
+        f->add_option("--width", width, "tool width w [m] (default 1: per metre)")->check(CLI::PositiveNumber);
+        f->add_option("--rake", rake, "rake angle alpha [deg]")->required()->check(CLI::Range(-89.0, 89.0));
+        f->add_flag("--json", as_json, "print a JSON object whose 'force' key holds the force [N]");
+    }
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -38,6 +66,54 @@ int main(int argc, char** argv) {
     }
 
     try {
+        if (formula->parsed()) {
+            nlohmann::json out;
+            double force = 0;
+            const double alpha = rockdem::degrees_to_radians(rake);
+            if (evans->parsed()) {
+                force = rockdem::evans_cutting_force(tensile, depth, width, alpha);
+                out = {{"model", "evans"}, {"tensile_strength", tensile}};
+            } else {
+                double phi = 0;
+                std::string phi_source = "given";
+                if (phi_deg >= 0) {
+                    phi = rockdem::degrees_to_radians(phi_deg);
+                } else {
+                    if (!(compressive > 0 && tensile > 0))
+                        throw rockdem::InputError("formula nishimatsu", "--friction-angle",
+                                                  "give phi, or sigma_c and sigma_t (--compressive-strength, --tensile-strength) to derive it");
+                    phi = phi_from == "paper" ? rockdem::internal_friction_angle_paper(compressive, tensile)
+                                              : rockdem::internal_friction_angle_mohr_coulomb(compressive, tensile);
+                    phi_source = phi_from;
+                }
+                if (!(shear > 0)) {
+                    if (!(compressive > 0 && tensile > 0))
+                        throw rockdem::InputError("formula nishimatsu", "--shear-strength",
+                                                  "give tau_u, or sigma_c and sigma_t to derive it");
+                    shear = rockdem::shear_strength_from(compressive, tensile);
+                }
+                if (phi_rt_deg < 0 && mu_rt < 0)
+                    throw rockdem::InputError("formula nishimatsu", "--rock-tool-friction",
+                                              "give mu_rt (--rock-tool-friction) or phi_rt (--rock-tool-friction-angle)");
+                const double phi_rt = phi_rt_deg >= 0 ? rockdem::degrees_to_radians(phi_rt_deg) : std::atan(mu_rt);
+                force = rockdem::nishimatsu_cutting_force(shear, depth, width, alpha, phi, phi_rt, n_factor);
+                out = {{"model", "nishimatsu"}, {"shear_strength", shear},
+                       {"friction_angle_deg", rockdem::radians_to_degrees(phi)}, {"friction_angle_source", phi_source},
+                       {"rock_tool_friction_angle_deg", rockdem::radians_to_degrees(phi_rt)},
+                       {"stress_distribution_factor", n_factor}};
+            }
+            out["force"] = force;
+            out["depth"] = depth;
+            out["width"] = width;
+            out["rake_angle_deg"] = rake;
+            out["unit"] = "N";
+            if (as_json)
+                std::cout << out.dump(2) << '\n';
+            else
+                std::cout << fmt::format("{} cutting force: {:.6g} N ({:.4g} MN{})\n", out["model"].get<std::string>(), force,
+                                         force / 1e6, width == 1.0 ? " per metre of tool width" : "");
+            return 0;
+        }
         if (run->parsed()) {
             rockdem::Scenario sc = rockdem::load_scenario_file(scenario_path, overrides);
             rockdem::RunOptions opt;
