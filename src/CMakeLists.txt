@@ -1,6 +1,7 @@
 # rockdem_core: the whole library, one static archive; src/ is the include root.
 add_library(rockdem_core STATIC
   analysis/analytical.cpp
+  analysis/fragments.cpp
   geometry/wall.cpp
   neighbour/cell_grid.cpp
   engine/world.cpp

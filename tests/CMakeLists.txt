@@ -16,6 +16,7 @@ add_executable(rockdem_tests
   geometry/test_wall.cpp
   io/test_scenario_file.cpp
   analysis/test_analytical.cpp
+  analysis/test_fragments.cpp
 )
 target_link_libraries(rockdem_tests PRIVATE rockdem::core GTest::gtest_main)
 target_include_directories(rockdem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
