@@ -4,6 +4,7 @@ add_library(rockdem_core STATIC
   analysis/fragments.cpp
   geometry/wall.cpp
   neighbour/cell_grid.cpp
+  specimen/packing.cpp
   engine/world.cpp
   io/scenario_file.cpp
   io/output.cpp
