@@ -14,6 +14,11 @@ namespace rockdem {
 
 namespace {
 
+// Below this many items a loop runs on the calling thread: for small worlds the cost of starting a parallel
+// region (several per step, and far more when the cores are oversubscribed) exceeds the work. The result
+// does not depend on it (each item is computed and stored independently, in a fixed order).
+[[maybe_unused]] constexpr long kMinParallelItems = 1024;
+
 template <int D>
 Spin<D> zero() {
     return Spin<D>{};
@@ -193,6 +198,9 @@ void World<D>::add_bond(Index a, Index b) {
 
 template <int D>
 void World<D>::prepare() {
+    // Not prepared until this succeeds: a refused time step must not survive in dt_ for a later step(),
+    // and the rebuild below must not judge the old dt_ against the new contacts.
+    prepared_ = false;
     if (particles.size() == 0) throw InputError("", "particles", "the model has no particles");
     if constexpr (D == 2)
         if (!(settings.thickness > 0))
@@ -379,7 +387,11 @@ void World<D>::update_neighbour_list(bool force_rebuild) {
         for (Index p = 0; p < n; ++p) {
             for (Index q = 0; q < Index(primitives.size()); ++q) {
                 ClosestPoint<D> cp;
-                if (!closest_point_on_primitive(q, particles.position[p], cp)) continue;
+                // A segment that yields a shared vertex to its neighbour is still a candidate: the particle
+                // may enter its face region before the next rebuild (the force step applies the ownership).
+                if (!closest_point_on_primitive(q, particles.position[p], cp) &&
+                    primitives[q].kind != PrimitiveKind::Segment)
+                    continue;
                 const auto& pr = primitives[q];
                 const real distance = pr.kind == PrimitiveKind::Plane
                                           ? dot(particles.position[p] - pr.vertex[0], pr.normal)
@@ -486,7 +498,7 @@ void World<D>::compute_contact_forces() {
     const auto& r = particles.radius;
     const long count = long(contacts.size());
     long breaks = 0;
-#pragma omp parallel for schedule(static) reduction(+ : breaks)
+#pragma omp parallel for schedule(static) reduction(+ : breaks) if (count >= kMinParallelItems)
     for (long kk = 0; kk < count; ++kk) {
         const std::size_t k = std::size_t(kk);
         const Index i = contacts.i[k], j = contacts.j[k];
@@ -544,7 +556,7 @@ void World<D>::compute_wall_contact_forces() {
     const auto& w = particles.angular_velocity;
     const auto& r = particles.radius;
     const long count = long(wall_contacts.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (count >= kMinParallelItems)
     for (long kk = 0; kk < count; ++kk) {
         const std::size_t k = std::size_t(kk);
         const Index i = wall_contacts.i[k], q = wall_contacts.j[k];
@@ -613,7 +625,7 @@ void World<D>::collect_breakage_events() {
 template <int D>
 void World<D>::gather_forces_per_particle() {
     const Index n = particles.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
     for (Index p = 0; p < n; ++p) {
         Vec<D> f{};
         Spin<D> t{};
@@ -653,7 +665,7 @@ template <int D>
 void World<D>::apply_body_forces() {
     if (norm2(settings.gravity) == 0) return;
     const Index n = particles.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
     for (Index p = 0; p < n; ++p) particles.force[p] += particles.mass[p] * settings.gravity;
 }
 
@@ -662,7 +674,7 @@ void World<D>::integrate() {
     const Index n = particles.size();
     const real dt = dt_;
     const DampingForm form = settings.damping_form;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
     for (Index p = 0; p < n; ++p) {
         const Vec<D> v_old = particles.velocity[p];
         const Spin<D> w_old = particles.angular_velocity[p];

@@ -1,1 +1,115 @@
-// placeholder: filled in by the verification work
+// P1 (VALIDATION.md section 1): the central-difference scheme, Eqs. (4)-(6), reproduces the exact discrete
+// solution of a harmonic oscillator. One free particle is bonded to a fixed particle and moves along the
+// bond, so the spring is the linear bond spring F_n = k_n (d - d0) in tension and in compression (no contact
+// loss) and the particle is a single-DOF oscillator with w = sqrt(k_n/m). The leapfrog then gives exactly
+//   x_n = x0 cos(n theta) + C2 sin(n theta),  cos(theta) = 1 - (w dt)^2/2,
+//   C2 = (x1 - x0 cos theta)/sin theta,  x1 = x0 + dt v^(1/2),  v^(1/2) = v^(-1/2) - w^2 x0 dt,
+// where x is the displacement from the unstressed position along the bond and v^(-1/2) is the velocity
+// given to the particle (the start-up convention).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "support/world_builder.hpp"
+
+using namespace rockdem;
+using namespace rockdem::test;
+
+namespace {
+
+struct OscillatorResult {
+    double max_relative_error = 0;  ///< max_n |x_n - exact_n| / amplitude
+    double amplitude = 0;
+    double max_tangential_drift = 0;  ///< largest displacement off the bond axis [m]
+};
+
+/// One particle bonded to a fixed one along `axis`, started at displacement x0 (stretch > 0) with
+/// v^(-1/2) = w y0 along the axis (y0 [m]: the velocity as a length), run `steps` steps at w dt = `w_dt`.
+template <int D>
+OscillatorResult run_oscillator(const Vec<D>& axis_in, double x0, double y0, double w_dt, long steps) {
+    SmallWorldParams params;
+    params.bond_tensile_strength = 1e30;  // never breaks: a linear spring in tension and compression
+    params.bond_shear_strength = 1e30;
+    World<D> w = small_world<D>(params);
+    const double r = 1e-3;
+    const Vec<D> axis = axis_in / norm(axis_in);
+    // The fixed particle sits at -2r along the axis, so the free one oscillates about the origin and its
+    // position carries the displacement with full relative precision.
+    add_ball<D>(w, -2 * r * axis, r, {}, Constraint::Fixed);
+    add_ball<D>(w, Vec<D>{}, r, {});
+    w.add_bond(0, 1);  // d0 = 2r, stress-free
+    const double m = w.particles.mass[1];
+    const double k = params.normal_stiffness;
+    const double omega = std::sqrt(k / m);
+    const double v0 = omega * y0;
+    w.particles.position[1] = x0 * axis;
+    w.particles.velocity[1] = v0 * axis;
+    const double dt = w_dt / omega;
+    w.settings.auto_time_step = false;
+    w.settings.time_step = dt;
+    w.prepare();
+
+    // Exact discrete solution, evaluated in long double so that the reference's own round-off (n theta
+    // reaches 5e3 rad) stays far below the tolerance. theta = 2 asin(w dt / 2) is the same as
+    // acos(1 - (w dt)^2/2), without the cancellation of acos near 1; w dt is formed from the double values of
+    // k, m and dt that the engine uses.
+    using ld = long double;
+    const ld wdt = std::sqrt(ld(k) / ld(m)) * ld(dt);
+    const ld theta = 2 * std::asin(0.5L * wdt);
+    const ld v_half = ld(v0) - ld(k) / ld(m) * ld(x0) * ld(dt);
+    const ld x1 = ld(x0) + ld(dt) * v_half;
+    const ld c2 = (x1 - ld(x0) * std::cos(theta)) / std::sin(theta);
+    OscillatorResult res;
+    res.amplitude = double(std::hypot(ld(x0), c2));
+    for (long n = 0; n <= steps; ++n) {
+        const Vec<D> x = w.particles.position[1];
+        const double along = dot(x, axis);
+        const double exact = double(ld(x0) * std::cos(ld(n) * theta) + c2 * std::sin(ld(n) * theta));
+        res.max_relative_error = std::max(res.max_relative_error, std::abs(along - exact) / res.amplitude);
+        res.max_tangential_drift = std::max(res.max_tangential_drift, norm(x - along * axis));
+        if (n < steps) w.step();
+    }
+    return res;
+}
+
+}  // namespace
+
+// P1, 2D: disc mass m = rho pi r^2 (per metre), x_n = x0 cos(n theta) + C2 sin(n theta) to 1e-12 relative
+// over 1e4 steps, starting from a stretched bond with a velocity (both terms of the solution).
+TEST(Integrator, HarmonicOscillatorMatchesExactDiscreteSolution2D) {
+    {
+        World<2> w = small_world<2>();
+        add_ball<2>(w, v2(0, 0), 1e-3);
+        EXPECT_NEAR(w.particles.mass[0], 2650.0 * std::numbers::pi * 1e-6, 1e-15 * w.particles.mass[0]);
+    }
+    for (double w_dt : {0.1, 0.5}) {
+        const auto res = run_oscillator<2>(v2(1, 0), 1e-4, 8e-5, w_dt, 10000);
+        EXPECT_LE(res.max_relative_error, 1e-12) << "w dt = " << w_dt;
+        std::printf("P1 D=%d w dt %.2f: max rel err %.3g\n", 2, w_dt, res.max_relative_error);
+        EXPECT_LE(res.max_tangential_drift, 1e-12 * res.amplitude);
+    }
+    // Along a skew axis (the bond normal is then computed from rounded components).
+    const auto skew = run_oscillator<2>(v2(3, 4), -8e-5, -1e-4, 0.3, 10000);
+    EXPECT_LE(skew.max_relative_error, 1e-12);
+    EXPECT_LE(skew.max_tangential_drift, 1e-11 * skew.amplitude);  // round-off of the skew normal
+}
+
+// P1, 3D: the same exact discrete solution for a sphere (m = 4/3 rho pi r^3), along a skew axis.
+TEST(Integrator, HarmonicOscillatorMatchesExactDiscreteSolution3D) {
+    {
+        World<3> w = small_world<3>();
+        add_ball<3>(w, v3(0, 0, 0), 1e-3);
+        EXPECT_NEAR(w.particles.mass[0], 2650.0 * 4.0 / 3.0 * std::numbers::pi * 1e-9, 1e-15 * w.particles.mass[0]);
+    }
+    for (double w_dt : {0.1, 0.5}) {
+        const auto res = run_oscillator<3>(v3(1, 2, 2), 1e-4, 8e-5, w_dt, 10000);
+        EXPECT_LE(res.max_relative_error, 1e-12) << "w dt = " << w_dt;
+        std::printf("P1 D=%d w dt %.2f: max rel err %.3g\n", 3, w_dt, res.max_relative_error);
+        EXPECT_LE(res.max_tangential_drift, 1e-11 * res.amplitude);
+    }
+    // Start at rest from a compressed bond: C2 follows from v^(1/2) = -w^2 x0 dt alone.
+    const auto rest = run_oscillator<3>(v3(0, 0, 1), -1e-4, 0.0, 0.2, 10000);
+    EXPECT_LE(rest.max_relative_error, 1e-12);
+}
