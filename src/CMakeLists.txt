@@ -2,6 +2,7 @@
 add_library(rockdem_core STATIC
   analysis/analytical.cpp
   analysis/fragments.cpp
+  analysis/stress_strain.cpp
   geometry/wall.cpp
   neighbour/cell_grid.cpp
   specimen/packing.cpp
@@ -9,6 +10,7 @@ add_library(rockdem_core STATIC
   io/scenario_file.cpp
   io/output.cpp
   scenario/run.cpp
+  scenario/lab_test.cpp
 )
 add_library(rockdem::core ALIAS rockdem_core)
 target_include_directories(rockdem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -128,6 +128,7 @@ int main(int argc, char** argv) {
                 };
             const auto summary = rockdem::run_scenario(sc, opt);
             for (const auto& n : summary["notices"]) std::cerr << n.get<std::string>() << '\n';
+            if (!quiet && summary.contains("result_table")) std::cout << summary["result_table"].get<std::string>();
             if (!quiet)
                 std::cout << fmt::format("{}: {} particles, {} steps of {:.4g} s, {} bonds broken; outputs in {}\n",
                                          sc.name, summary["particles"].get<long>(), summary["steps"].get<long>(),

@@ -18,7 +18,8 @@ std::ofstream open_or_throw(const std::string& path) {
 }  // namespace
 
 template <int D>
-HistoryWriter<D>::HistoryWriter(const std::string& path, const World<D>& world) : out_(open_or_throw(path)) {
+HistoryWriter<D>::HistoryWriter(const std::string& path, const World<D>& world, const std::vector<std::string>& extra_columns)
+    : out_(open_or_throw(path)) {
     out_ << "time [s],step,kinetic_energy [" << energy_unit<D>() << "],elastic_energy [" << energy_unit<D>()
          << "],contacts,intact_bonds,broken_bonds";
     for (const auto& w : world.walls) {
@@ -30,11 +31,12 @@ HistoryWriter<D>::HistoryWriter(const std::string& path, const World<D>& world) 
         for (int k = 0; k < D; ++k) out_ << ',' << w.name << "_displacement_" << kAxis[k] << " [m]";
         out_ << ',' << w.name << "_work [" << energy_unit<D>() << ']';
     }
+    for (const auto& c : extra_columns) out_ << ',' << c;
     out_ << '\n';
 }
 
 template <int D>
-void HistoryWriter<D>::write_row(const World<D>& world) {
+void HistoryWriter<D>::write_row(const World<D>& world, const std::vector<real>& extra_values) {
     std::string row = fmt::format("{:.9g},{},{:.9g},{:.9g},{},{},{}", world.time(), world.step_count(), world.kinetic_energy(),
                                   world.elastic_energy(), world.touching_contact_count(), world.intact_bond_count(),
                                   world.broken_bond_count());
@@ -47,6 +49,7 @@ void HistoryWriter<D>::write_row(const World<D>& world) {
         for (int k = 0; k < D; ++k) row += fmt::format(",{:.9g}", w.displacement[k]);
         row += fmt::format(",{:.9g}", w.work);
     }
+    for (real v : extra_values) row += fmt::format(",{:.9g}", v);
     out_ << row << '\n';
 }
 

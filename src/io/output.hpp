@@ -4,6 +4,7 @@
 
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "engine/world.hpp"
 
@@ -13,8 +14,9 @@ namespace rockdem {
 template <int D>
 class HistoryWriter {
 public:
-    HistoryWriter(const std::string& path, const World<D>& world);
-    void write_row(const World<D>& world);
+    /// `extra_columns`: names (with units) of experiment-specific columns appended to each row.
+    HistoryWriter(const std::string& path, const World<D>& world, const std::vector<std::string>& extra_columns = {});
+    void write_row(const World<D>& world, const std::vector<real>& extra_values = {});
     void flush() { out_.flush(); }
 
 private:

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -13,6 +14,8 @@
 #include <toml++/toml.h>
 
 #include "core/error.hpp"
+#include "scenario/lab_test.hpp"
+#include "specimen/packing.hpp"
 
 namespace rockdem {
 
@@ -64,6 +67,20 @@ public:
         const toml::node* n = t_.get(key);
         throw InputError(file_, key_path(key), reason, n ? line_of(*n) : line_of(t_));
     }
+    /// A required key is missing. If the table holds a key not read so far that is close to it (a typo such as
+    /// 'raduis'), say so: otherwise the typo would only be reported as this missing key.
+    [[noreturn]] void fail_missing(const std::string& key, const std::string& reason) const {
+        std::string hint;
+        for (auto&& [k, v] : t_) {
+            const std::string other(k.str());
+            if (known_.count(other) || other == key) continue;
+            if (edit_distance(other, key) <= std::max<std::size_t>(2, key.size() / 3)) {
+                hint = "; found the unknown key '" + other + "': did you mean '" + key + "'?";
+                break;
+            }
+        }
+        fail(key, reason + hint);
+    }
     bool has(const std::string& key) {
         known_.insert(key);
         return t_.contains(key);
@@ -77,7 +94,7 @@ public:
         const toml::node* n = node(key);
         if (!n) {
             if (fallback) return *fallback;
-            fail(key, "missing (a number in " + range.text() + ")");
+            fail_missing(key, "missing (a number in " + range.text() + ")");
         }
         std::optional<double> v = n->value<double>();
         if (!v || n->is_boolean()) fail(key, fmt::format("must be a number in {}", range.text()));
@@ -88,7 +105,7 @@ public:
         const toml::node* n = node(key);
         if (!n) {
             if (fallback) return *fallback;
-            fail(key, fmt::format("missing (an integer in [{}, {}])", lo, hi));
+            fail_missing(key, fmt::format("missing (an integer in [{}, {}])", lo, hi));
         }
         if (!n->is_integer()) fail(key, fmt::format("must be an integer in [{}, {}]", lo, hi));
         const long v = long(*n->value<int64_t>());
@@ -105,7 +122,7 @@ public:
         const toml::node* n = node(key);
         if (!n) {
             if (fallback) return *fallback;
-            fail(key, "missing (a string)");
+            fail_missing(key, "missing (a string)");
         }
         if (!n->is_string()) fail(key, "must be a string");
         return std::string(*n->value<std::string>());
@@ -124,7 +141,7 @@ public:
         const toml::node* n = node(key);
         if (!n) {
             if (fallback) return *fallback;
-            fail(key, fmt::format("missing (an array of {} numbers in m or m/s)", D));
+            fail_missing(key, fmt::format("missing (an array of {} numbers in m or m/s)", D));
         }
         return to_vector<D>(*n, key);
     }
@@ -231,7 +248,45 @@ void apply_override(toml::table& root, const std::string& assignment) {
     }
 }
 
-const std::vector<std::string> kTopLevel = {"simulation", "materials", "interactions", "particles", "walls", "bonding"};
+
+const std::vector<std::string> kScenarioTypes = {"free", "compression", "tension", "brazilian"};
+
+/// [specimen]: generate a dense random packing, or import one from CSV, and bond it.
+template <int D>
+void read_specimen(TableReader& root, World<D>& w, Scenario& sc, const std::function<Index(TableReader&, const std::string&)>& material_by_name);
+
+/// [scenario]: the experiment that drives the run.
+template <int D>
+std::unique_ptr<Experiment<D>> read_experiment(TableReader& root, World<D>& w, const std::string& type, Index rock_material) {
+    const toml::node* n = root.node("scenario");
+    static const toml::table empty;
+    TableReader s(n && n->is_table() ? *n->as_table() : empty, "scenario", root.file());
+    s.string("type", "free");
+    std::unique_ptr<Experiment<D>> e;
+    if (type == "compression" || type == "tension" || type == "brazilian") {
+        LabTestSpec spec;
+        spec.kind = type == "compression" ? LabTestKind::UnconfinedCompression
+                    : type == "tension"   ? LabTestKind::DirectTension
+                                          : LabTestKind::Brazilian;
+        spec.rock_material = rock_material;
+        spec.loading_speed = s.number("loading_speed", positive("m/s"), spec.loading_speed);
+        spec.ramp_time = s.number("ramp_time", non_negative("s"), 0.0);
+        spec.stop_fraction = s.number("stop_fraction", Range{0, 1, true, true, ""}, spec.stop_fraction);
+        spec.max_strain = s.number("max_strain", Range{0, 1, true, false, ""}, spec.max_strain);
+        if (type != "tension") {
+            spec.platen_friction = s.number("platen_friction", non_negative(""), 0.0);
+            spec.platen_stiffness = s.number("platen_stiffness", non_negative(D == 2 ? "Pa" : "N/m"), 0.0);
+        } else {
+            spec.grip_thickness = s.number("grip_thickness", non_negative("m"), 0.0);
+        }
+        spec.side_band = s.number("side_band", non_negative("m"), 0.0);
+        if constexpr (D == 3) spec.cross_section = s.number("cross_section", non_negative("m^2"), 0.0);
+        e = std::make_unique<LabTest<D>>(spec);
+    }
+    s.finish();
+    (void)w;
+    return e;
+}
 
 template <int D>
 std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
@@ -246,7 +301,9 @@ std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
         s.integer("dimension", 2, 3);
         if constexpr (D == 2) w.settings.thickness = s.number("thickness", positive("m"), 1.0);
         const bool has_duration = s.has("duration"), has_steps = s.has("steps");
-        if (has_duration == has_steps) s.fail("duration", "give exactly one of simulation.duration [s] and simulation.steps");
+        if (has_duration && has_steps) s.fail("steps", "give only one of simulation.duration [s] and simulation.steps");
+        if (sc.type == "free" && !has_duration && !has_steps)
+            s.fail_missing("duration", "missing: give simulation.duration [s] or simulation.steps (a test with a stop rule may omit both)");
         if (has_duration) sc.control.duration = s.number("duration", positive("s"));
         if (has_steps) sc.control.steps = s.integer("steps", 0, 4'000'000'000L);
         sc.control.output_interval = s.integer("output_interval", 1, 1'000'000'000L, 100);
@@ -314,8 +371,10 @@ std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
         w.set_interaction(ab[0], ab[1], p);
     }
 
-    // [[particles]]
-    for (const toml::table* t : tables(root, "particles", true)) {
+    // [specimen], then [[particles]] (listed by hand; required when there is no specimen)
+    const bool has_specimen = root.has("specimen");
+    if (has_specimen) read_specimen<D>(root, w, sc, material_by_name);
+    for (const toml::table* t : tables(root, "particles", !has_specimen)) {
         TableReader pr(*t, fmt::format("particles[{}]", w.particles.size()), file);
         ParticleSpec<D> spec;
         spec.position = pr.vector<D>("position");
@@ -421,6 +480,144 @@ std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
     return world;
 }
 
+template <int D>
+void read_specimen(TableReader& root, World<D>& w, Scenario& sc,
+                   const std::function<Index(TableReader&, const std::string&)>& material_by_name) {
+    const toml::node* n = root.node("specimen");
+    if (!n->is_table()) root.fail("specimen", "must be a table [specimen]");
+    TableReader r(*n->as_table(), "specimen", root.file());
+    const Index material = material_by_name(r, "material");
+    std::vector<Vec<D>> positions;
+    std::vector<real> radii;
+    std::vector<std::uint8_t> fixed;
+    if (r.has("file")) {
+        std::string path = r.string("file");
+        if (!path.empty() && path[0] != '/' && !root.file().empty())
+            path = (std::filesystem::path(root.file()).parent_path() / path).string();
+        std::ifstream in(path);
+        if (!in) r.fail("file", "cannot open the specimen file '" + path + "'");
+        std::string line;
+        std::getline(in, line);
+        std::vector<std::string> columns;
+        {
+            std::stringstream hs(line);
+            std::string c;
+            while (std::getline(hs, c, ',')) {
+                while (!c.empty() && (c.back() == '\r' || c.back() == ' ')) c.pop_back();
+                while (!c.empty() && c.front() == ' ') c.erase(c.begin());
+                columns.push_back(c.substr(0, c.find(' ')));  // "x [m]" -> "x"
+            }
+        }
+        auto column = [&](const std::string& name) {
+            for (std::size_t k = 0; k < columns.size(); ++k)
+                if (columns[k] == name) return int(k);
+            return -1;
+        };
+        const char* names[3] = {"x", "y", "z"};
+        int cx[3] = {-1, -1, -1};
+        for (int k = 0; k < D; ++k) cx[k] = column(names[k]);
+        const int cr = column("radius"), cf = column("fixed");
+        for (int k = 0; k < D; ++k)
+            if (cx[k] < 0) r.fail("file", fmt::format("{}: the header needs columns {} and radius", path, D == 2 ? "x,y" : "x,y,z"));
+        if (cr < 0) r.fail("file", path + ": the header needs a radius column");
+        long row = 1;
+        while (std::getline(in, line)) {
+            ++row;
+            if (line.empty() || line == "\r") continue;
+            std::vector<std::string> cells;
+            std::stringstream ls(line);
+            std::string c;
+            while (std::getline(ls, c, ',')) cells.push_back(c);
+            auto value = [&](int col) {
+                if (col < 0 || col >= int(cells.size()))
+                    throw InputError(path, "", fmt::format("row {}: missing column {}", row, col >= 0 ? columns[std::size_t(col)] : ""), int(row));
+                try {
+                    std::size_t used = 0;
+                    const real v = std::stod(cells[std::size_t(col)], &used);
+                    if (!std::isfinite(v)) throw std::invalid_argument("not finite");
+                    return v;
+                } catch (const std::exception&) {
+                    throw InputError(path, "", fmt::format("row {}: '{}' is not a number ({})", row, cells[std::size_t(col)], columns[std::size_t(col)]), int(row));
+                }
+            };
+            Vec<D> x;
+            for (int k = 0; k < D; ++k) x[k] = value(cx[k]);
+            const real radius = value(cr);
+            if (!(radius > 0)) throw InputError(path, "radius", fmt::format("row {}: radius {:g} m must be > 0", row, radius), int(row));
+            positions.push_back(x);
+            radii.push_back(radius);
+            fixed.push_back(cf >= 0 && value(cf) != 0 ? 1 : 0);
+        }
+        if (positions.empty()) r.fail("file", path + " lists no particles");
+        sc.specimen = {{"source", path}, {"count", positions.size()}};
+    } else {
+        PackingSpec<D> spec;
+        const std::string shape = r.choice("shape", D == 2 ? std::vector<std::string>{"box", "circle"} : std::vector<std::string>{"box", "cylinder"}, "box");
+        spec.shape = shape == "box" ? SpecimenShape::Box : SpecimenShape::Cylinder;
+        const toml::node* sn = r.node("size");
+        if (!sn || !sn->is_array()) r.fail("size", D == 2 ? "missing: [width, height] (box) or [diameter] (circle), in m" : "missing: [x, y, z] (box) or [diameter, height] (cylinder), in m");
+        std::vector<real> size;
+        for (auto& e : *sn->as_array()) {
+            const std::optional<double> v = e.value<double>();
+            if (!v || !(*v > 0)) r.fail("size", "entries must be numbers > 0 (m)");
+            size.push_back(*v);
+        }
+        const std::size_t wanted = spec.shape == SpecimenShape::Box ? std::size_t(D) : std::size_t(D - 1);
+        if (size.size() != wanted) r.fail("size", fmt::format("needs {} numbers for a {} (m)", wanted, shape));
+        if (spec.shape == SpecimenShape::Box) {
+            for (int k = 0; k < D; ++k) spec.size[k] = size[std::size_t(k)];
+        } else {
+            spec.size[0] = spec.size[1] = size[0];
+            if constexpr (D == 3) spec.size[2] = size[1];
+        }
+        spec.origin = r.vector<D>("origin", Vec<D>{});
+        spec.radius_min = r.number("radius_min", positive("m"));
+        spec.radius_max = r.number("radius_max", positive("m"));
+        const bool by_count = r.has("count"), by_fraction = r.has("solid_fraction");
+        if (by_count == by_fraction) r.fail("count", "give exactly one of specimen.count and specimen.solid_fraction");
+        if (by_count) spec.count = r.integer("count", 1, 50'000'000);
+        if (by_fraction) spec.solid_fraction = r.number("solid_fraction", Range{0, D == 2 ? 0.95 : 0.75, true, false, ""});
+        spec.seed = std::uint64_t(r.integer("seed", 0, std::numeric_limits<long>::max(), 1));
+        spec.growth_sweeps = r.integer("growth_sweeps", 10, 10'000'000, spec.growth_sweeps);
+        spec.relaxation_sweeps = r.integer("relaxation_sweeps", 0, 10'000'000, spec.relaxation_sweeps);
+        Packing<D> pk;
+        try {
+            pk = generate_packing(spec);
+        } catch (const InputError& e) {
+            throw InputError(root.file(), e.key(), e.reason());
+        }
+        positions = std::move(pk.position);
+        radii = std::move(pk.radius);
+        fixed.assign(radii.size(), 0);
+        sc.specimen = {{"source", "generated"},
+                       {"method", "staged radius growth with FIRE overlap relaxation"},
+                       {"count", pk.stats.count},
+                       {"seed", spec.seed},
+                       {"solid_fraction", pk.stats.solid_fraction},
+                       {"mean_overlap_over_mean_radius", pk.stats.mean_overlap},
+                       {"max_overlap_over_radius", pk.stats.max_overlap},
+                       {"generation_seconds", pk.stats.seconds}};
+    }
+    for (std::size_t k = 0; k < positions.size(); ++k) {
+        ParticleSpec<D> ps;
+        ps.position = positions[k];
+        ps.radius = radii[k];
+        ps.material = material;
+        ps.constraint = fixed[k] ? Constraint::Fixed : Constraint::Free;
+        w.add_particle(ps);
+    }
+    real r_min = radii[0];
+    for (real x : radii) r_min = std::min(r_min, x);
+    const real tolerance = r.number("gap_tolerance", non_negative("m"), 0.01 * r_min);
+    const long bonds = w.bond_touching_pairs(tolerance);
+    sc.bonds_installed += bonds;
+    sc.specimen["material"] = w.materials[material].name;
+    sc.specimen["gap_tolerance"] = tolerance;
+    sc.specimen["bonds"] = bonds;
+    sc.specimen["coordination_number"] = 2.0 * real(bonds) / real(positions.size());
+    r.finish();
+}
+
 }  // namespace
 
 Scenario read_scenario(const std::string& text, const std::string& file_name, const std::vector<std::string>& overrides) {
@@ -443,17 +640,33 @@ Scenario read_scenario(const std::string& text, const std::string& file_name, co
         throw InputError(file_name, "simulation.dimension", "missing or not 2 or 3 (2: discs per metre, 3: spheres)",
                          dim ? line_of(*dim) : line_of(*sim));
     sc.dimension = int(*dim->value<int64_t>());
+    if (const toml::node* st = root_table.get("scenario")) {
+        if (!st->is_table()) throw InputError(file_name, "scenario", "must be a table [scenario]", line_of(*st));
+        if (const toml::node* ty = st->as_table()->get("type")) {
+            if (!ty->is_string()) throw InputError(file_name, "scenario.type", "must be a string", line_of(*ty));
+            sc.type = std::string(*ty->value<std::string>());
+            if (std::find(kScenarioTypes.begin(), kScenarioTypes.end(), sc.type) == kScenarioTypes.end())
+                throw InputError(file_name, "scenario.type", "\"" + sc.type + "\" is not one of \"free\", \"compression\", \"tension\", \"brazilian\"", line_of(*ty));
+        }
+    }
+    auto finish = [&](auto& w, auto tag) {
+        constexpr int D = decltype(tag)::value;
+        const Index rock = w->find_material(sc.specimen.contains("material") ? sc.specimen["material"].template get<std::string>()
+                                                                            : w->materials[std::size_t(w->particles.material[0])].name);
+        auto experiment = read_experiment<D>(root, *w, sc.type, rock);
+        root.finish();
+        if (experiment) experiment->setup(*w);
+        w->prepare();
+        sc.world = std::move(w);
+        sc.experiment = std::move(experiment);
+    };
     try {
         if (sc.dimension == 2) {
             auto w = build_world<2>(root, sc);
-            root.finish();
-            w->prepare();
-            sc.world = std::move(w);
+            finish(w, std::integral_constant<int, 2>{});
         } else {
             auto w = build_world<3>(root, sc);
-            root.finish();
-            w->prepare();
-            sc.world = std::move(w);
+            finish(w, std::integral_constant<int, 3>{});
         }
     } catch (const InputError& e) {
         if (!e.file().empty()) throw;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "engine/world.hpp"
+#include "scenario/experiment.hpp"
 
 namespace rockdem {
 
@@ -16,6 +17,7 @@ namespace rockdem {
 struct RunControl {
     long steps = -1;          ///< number of steps, or -1 when `duration` is given
     real duration = -1;       ///< simulated time [s], or -1 when `steps` is given
+    /// An experiment without steps or duration runs until its stop rule, or this simulated time [s].
     long output_interval = 100;  ///< steps between rows of history.csv
 };
 
@@ -24,8 +26,13 @@ struct Scenario {
     std::string name;         ///< scenario name (file stem by default)
     int dimension = 2;
     RunControl control;
+    std::string type = "free";  ///< scenario.type: free, compression, tension, brazilian, cutting
     std::variant<std::unique_ptr<World<2>>, std::unique_ptr<World<3>>> world;
+    /// The experiment that drives the world (none for `free`), of the same dimension as `world`.
+    std::variant<std::unique_ptr<Experiment<2>>, std::unique_ptr<Experiment<3>>> experiment;
     long bonds_installed = 0;
+    /// Statistics of a generated specimen (empty when the particles were listed or imported).
+    nlohmann::json specimen;
 };
 
 /// Read a scenario from TOML text. `overrides` are "section.key=value" strings applied before reading

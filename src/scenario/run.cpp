@@ -22,15 +22,18 @@ nlohmann::json vec_json(const Vec<D>& v) {
 }
 
 template <int D>
-nlohmann::json run_world(Scenario& sc, World<D>& world, const RunOptions& opt) {
+nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experiment, const RunOptions& opt) {
     namespace fs = std::filesystem;
     fs::create_directories(opt.out_dir);
     const std::string dir = opt.out_dir + "/";
 
-    const long total_steps = sc.control.steps >= 0 ? sc.control.steps
-                                                   : long(std::ceil(sc.control.duration / world.time_step() - 1e-9));
+    real duration = sc.control.duration;
+    if (sc.control.steps < 0 && duration < 0) duration = experiment ? experiment->time_limit(world) : 0.0;
+    const long total_steps = sc.control.steps >= 0 ? sc.control.steps : long(std::ceil(duration / world.time_step() - 1e-9));
     const long bonds_initial = world.intact_bond_count();
-    HistoryWriter<D> history(dir + "history.csv", world);
+    HistoryWriter<D> history(dir + "history.csv", world,
+                             experiment ? experiment->history_columns() : std::vector<std::string>{});
+    auto write_history_row = [&] { history.write_row(world, experiment ? experiment->history_values() : std::vector<real>{}); };
     std::vector<real> peak_force(world.walls.size(), 0.0);
 
     const auto start = std::chrono::steady_clock::now();
@@ -44,10 +47,17 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, const RunOptions& opt) {
                 interrupted = true;
                 break;
             }
+            if (experiment) experiment->before_step(world);
             world.step();
+            if (experiment) experiment->after_step(world);
             for (std::size_t w = 0; w < world.walls.size(); ++w)
                 peak_force[w] = std::max(peak_force[w], norm(world.walls[w].force));
-            if (world.step_count() % sc.control.output_interval == 0 || done + 1 == total_steps) history.write_row(world);
+            const bool stop = experiment && experiment->finished();
+            if (world.step_count() % sc.control.output_interval == 0 || done + 1 == total_steps || stop) write_history_row();
+            if (stop) {
+                ++done;
+                break;
+            }
             if (opt.progress && (done & 255) == 0) {
                 const auto now = std::chrono::steady_clock::now();
                 if (now - last_report > std::chrono::seconds(2)) {
@@ -96,6 +106,13 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, const RunOptions& opt) {
                          {"work", wall.work}});
     }
     s["walls"] = walls;
+    s["type"] = sc.type;
+    if (!sc.specimen.is_null()) s["specimen"] = sc.specimen;
+    if (experiment) {
+        s["results"] = experiment->results(world);
+        s["result_table"] = experiment->result_table(world);
+        experiment->write_files(world, opt.out_dir);
+    }
     s["notices"] = world.notices;
     s["status"] = !failure.empty() ? "failed" : interrupted ? "interrupted" : "completed";
     if (!failure.empty()) s["error"] = failure;
@@ -107,7 +124,11 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, const RunOptions& opt) {
 }  // namespace
 
 nlohmann::json run_scenario(Scenario& scenario, const RunOptions& options) {
-    return std::visit([&](auto& w) { return run_world(scenario, *w, options); }, scenario.world);
+    if (scenario.dimension == 2)
+        return run_world(scenario, *std::get<std::unique_ptr<World<2>>>(scenario.world),
+                         std::get<std::unique_ptr<Experiment<2>>>(scenario.experiment).get(), options);
+    return run_world(scenario, *std::get<std::unique_ptr<World<3>>>(scenario.world),
+                     std::get<std::unique_ptr<Experiment<3>>>(scenario.experiment).get(), options);
 }
 
 }  // namespace rockdem

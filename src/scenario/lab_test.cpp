@@ -1,0 +1,250 @@
+#include "scenario/lab_test.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+
+namespace rockdem {
+
+namespace {
+
+template <int D>
+struct Bounds {
+    Vec<D> lo, hi;
+};
+
+template <int D>
+Bounds<D> particle_bounds(const ParticleStore<D>& p) {
+    Bounds<D> b;
+    for (int k = 0; k < D; ++k) b.lo[k] = std::numeric_limits<real>::max(), b.hi[k] = -b.lo[k];
+    for (Index i = 0; i < p.size(); ++i)
+        for (int k = 0; k < D; ++k) {
+            b.lo[k] = std::min(b.lo[k], p.position[i][k] - p.radius[i]);
+            b.hi[k] = std::max(b.hi[k], p.position[i][k] + p.radius[i]);
+        }
+    return b;
+}
+
+template <int D>
+real mean_displacement(const ParticleStore<D>& p, const std::vector<Index>& group, int axis) {
+    if (group.empty()) return 0;
+    real s = 0;
+    for (Index i : group) s += p.position[i][axis] - p.initial_position[i][axis];
+    return s / real(group.size());
+}
+
+}  // namespace
+
+template <int D>
+std::string LabTest<D>::type() const {
+    switch (spec_.kind) {
+        case LabTestKind::UnconfinedCompression: return "compression";
+        case LabTestKind::DirectTension: return "tension";
+        default: return "brazilian";
+    }
+}
+
+template <int D>
+void LabTest<D>::setup(World<D>& world) {
+    auto& p = world.particles;
+    if (p.size() < 2) throw InputError("", "specimen", "a laboratory test needs a specimen of at least 2 particles");
+    const Bounds<D> b = particle_bounds(p);
+    real r_max = 0, r_mean = 0;
+    for (real r : p.radius) r_max = std::max(r_max, r), r_mean += r / real(p.size());
+    length0_ = b.hi[axis_] - b.lo[axis_];
+    width0_ = b.hi[0] - b.lo[0];
+    if constexpr (D == 2) {
+        area_ = width0_ * world.settings.thickness;
+    } else {
+        area_ = spec_.cross_section > 0 ? spec_.cross_section : width0_ * (b.hi[1] - b.lo[1]);
+    }
+    diameter_ = length0_;
+    bonds_initial_ = world.intact_bond_count();
+
+    const ContactParams rock = world.interactions.get(spec_.rock_material, spec_.rock_material);  // a copy: the table grows below
+    // The P-wave transit time sets the ramp: H / c with c ~ sqrt(E/rho) and E ~ k_n (2D) or k_n / r (3D).
+    const real density = world.materials[spec_.rock_material].density;
+    const real modulus = D == 2 ? rock.normal_stiffness : rock.normal_stiffness / r_mean;
+    ramp_ = spec_.ramp_time > 0 ? spec_.ramp_time : 10.0 * length0_ / std::sqrt(modulus / density);
+
+    const real band = spec_.side_band > 0 ? spec_.side_band : r_max;
+    for (Index i = 0; i < p.size(); ++i) {
+        if (p.position[i][0] - p.radius[i] < b.lo[0] + band) left_side_.push_back(i);
+        if (p.position[i][0] + p.radius[i] > b.hi[0] - band) right_side_.push_back(i);
+    }
+
+    if (spec_.kind == LabTestKind::DirectTension) {
+        const real grip = spec_.grip_thickness > 0 ? spec_.grip_thickness : 2.0 * r_max;
+        if (2 * grip >= length0_)
+            throw InputError("", "scenario.grip_thickness", fmt::format("{:g} m grips leave no free length in a {:g} m specimen", grip, length0_));
+        for (Index i = 0; i < p.size(); ++i) {
+            if (p.position[i][axis_] < b.lo[axis_] + grip) bottom_grip_.push_back(i), p.constraint[i] = Constraint::PrescribedVelocity;
+            if (p.position[i][axis_] > b.hi[axis_] - grip) top_grip_.push_back(i), p.constraint[i] = Constraint::PrescribedVelocity;
+        }
+        for (Index i : bottom_grip_) p.prescribed_velocity[i] = Vec<D>{};
+        for (Index i : top_grip_) p.prescribed_velocity[i] = Vec<D>{};
+        length0_ -= 2 * grip;  // gauge length: the free part between the grips
+        auto outside = [&](Index i) { return p.constraint[i] != Constraint::Free; };
+        std::erase_if(left_side_, outside);
+        std::erase_if(right_side_, outside);
+        return;
+    }
+    // Platens: rigid planes touching the extreme particles, as stiff as the rock's contacts.
+    Material platen;
+    platen.name = "platen";
+    Index platen_material = world.find_material("platen");
+    if (platen_material < 0) platen_material = world.add_material(platen);
+    ContactParams c;
+    c.normal_stiffness = spec_.platen_stiffness > 0 ? spec_.platen_stiffness : rock.normal_stiffness;
+    c.shear_stiffness = spec_.platen_stiffness > 0 ? spec_.platen_stiffness : rock.shear_stiffness;
+    c.friction_coefficient = spec_.platen_friction;
+    world.set_interaction(spec_.rock_material, platen_material, c);
+    Vec<D> lo{}, hi{}, up{}, down{};
+    lo[axis_] = b.lo[axis_];
+    hi[axis_] = b.hi[axis_];
+    up[axis_] = 1;
+    down[axis_] = -1;
+    bottom_ = world.add_plane("bottom_platen", lo, up, platen_material);
+    top_ = world.add_plane("top_platen", hi, down, platen_material);
+}
+
+template <int D>
+real LabTest<D>::current_speed(real time) const {
+    return spec_.loading_speed * std::min<real>(1.0, time / ramp_);
+}
+
+template <int D>
+real LabTest<D>::time_limit(const World<D>&) const {
+    // Time to reach max_strain at full speed (the gauge length changes at twice the platen speed), plus the ramp.
+    return ramp_ + 1.2 * spec_.max_strain * length0_ / (2 * spec_.loading_speed);
+}
+
+template <int D>
+void LabTest<D>::before_step(World<D>& world) {
+    const real v = current_speed(world.time());
+    Vec<D> up{};
+    up[axis_] = v;
+    if (spec_.kind == LabTestKind::DirectTension) {
+        for (Index i : top_grip_) world.particles.prescribed_velocity[i] = up;
+        for (Index i : bottom_grip_) world.particles.prescribed_velocity[i] = -up;
+    } else {
+        world.walls[bottom_].velocity = up;
+        world.walls[top_].velocity = -up;
+    }
+}
+
+template <int D>
+void LabTest<D>::after_step(const World<D>& world) {
+    const auto& p = world.particles;
+    CurvePoint pt;
+    real f_top = 0, f_bottom = 0;
+    if (spec_.kind == LabTestKind::DirectTension) {
+        // The force the specimen exerts on each grip (pulling it back), summed over the grip's particles.
+        for (Index i : top_grip_) f_top -= p.force[i][axis_];
+        for (Index i : bottom_grip_) f_bottom += p.force[i][axis_];
+        const real opening = mean_displacement(p, top_grip_, axis_) - mean_displacement(p, bottom_grip_, axis_);
+        pt.axial_strain = opening / length0_;
+    } else {
+        f_top = world.walls[top_].force[axis_];
+        f_bottom = -world.walls[bottom_].force[axis_];
+        const real closing = world.walls[bottom_].displacement[axis_] - world.walls[top_].displacement[axis_];
+        pt.axial_strain = closing / length0_;
+    }
+    const real force = 0.5 * (f_top + f_bottom);
+    if (spec_.kind == LabTestKind::Brazilian) {
+        const real thickness = D == 2 ? world.settings.thickness : area_ / width0_;
+        pt.stress = 2.0 * force / (std::numbers::pi * diameter_ * thickness);  // sigma_t = 2F/(pi D t)
+    } else {
+        pt.stress = force / area_;
+    }
+    pt.lateral_strain = (mean_displacement(p, right_side_, 0) - mean_displacement(p, left_side_, 0)) / width0_;
+    curve_.push_back(pt);
+    platen_mismatch_.push_back(std::abs(force) > 0 ? std::abs(f_top - f_bottom) / std::abs(force) : 0.0);
+    last_ = pt;
+    peak_ = std::max(peak_, pt.stress);
+    if ((peak_ > 0 && pt.stress < spec_.stop_fraction * peak_ && curve_.size() > 10) || pt.axial_strain > spec_.max_strain)
+        finished_ = true;
+}
+
+template <int D>
+std::vector<std::string> LabTest<D>::history_columns() const {
+    return {"axial_strain", "lateral_strain", spec_.kind == LabTestKind::Brazilian ? "tensile_stress [Pa]" : "axial_stress [Pa]"};
+}
+
+template <int D>
+std::vector<real> LabTest<D>::history_values() const {
+    return {last_.axial_strain, last_.lateral_strain, last_.stress};
+}
+
+template <int D>
+CurveReading LabTest<D>::reading() const {
+    return read_curve(curve_, 0.4, 0.6);
+}
+
+template <int D>
+nlohmann::json LabTest<D>::results(const World<D>& world) const {
+    const CurveReading r = reading();
+    nlohmann::json j;
+    j["test"] = type();
+    j["particles"] = world.particles.size();
+    j["bonds_initial"] = bonds_initial_;
+    j["bonds_broken"] = world.broken_bond_count();
+    j["peak_stress"] = r.peak_stress;
+    j["strain_at_peak"] = r.strain_at_peak;
+    j["loading_speed"] = spec_.loading_speed;
+    j["loading_speed_note"] = "speed of each platen or grip; the gauge length changes at twice this";
+    j["strain_rate"] = 2 * spec_.loading_speed / length0_;
+    j["ramp_time"] = ramp_;
+    j["gauge_length"] = length0_;
+    j["width"] = width0_;
+    j["reached_stop_rule"] = finished_;
+    if (spec_.kind != LabTestKind::Brazilian) {
+        j["youngs_modulus"] = r.youngs_modulus;
+        j["youngs_modulus_method"] = "least-squares slope of the pre-peak stress-strain curve between 40% and 60% of the peak (E_t50)";
+    }
+    if (spec_.kind == LabTestKind::UnconfinedCompression) {
+        j["poisson_ratio"] = r.poisson_ratio;
+        j["poisson_ratio_method"] = "slope of lateral expansion against axial strain on the same window";
+        j["compressive_strength"] = r.peak_stress;
+    } else {
+        j["tensile_strength"] = r.peak_stress;
+    }
+    if (!platen_mismatch_.empty() && r.peak_index < platen_mismatch_.size()) {
+        // Quasi-static indicator: the two platens' forces agree (A11) at half the peak.
+        real mismatch = 0;
+        for (std::size_t k = 0; k <= r.peak_index; ++k)
+            if (curve_[k].stress >= 0.4 * r.peak_stress && curve_[k].stress <= 0.6 * r.peak_stress)
+                mismatch = std::max(mismatch, platen_mismatch_[k]);
+        j["platen_force_mismatch_at_half_peak"] = mismatch;
+    }
+    return j;
+}
+
+template <int D>
+std::string LabTest<D>::result_table(const World<D>& world) const {
+    const CurveReading r = reading();
+    std::string s = fmt::format("{} test, {} particles, {} of {} bonds broken\n", type(), world.particles.size(),
+                                world.broken_bond_count(), bonds_initial_);
+    if (spec_.kind == LabTestKind::UnconfinedCompression) {
+        s += fmt::format("  Young's modulus E (E_t50)   {:10.4g} GPa\n", r.youngs_modulus / 1e9);
+        s += fmt::format("  Poisson's ratio             {:10.4g}\n", r.poisson_ratio);
+        s += fmt::format("  compressive strength        {:10.4g} MPa at strain {:.4g}\n", r.peak_stress / 1e6, r.strain_at_peak);
+    } else if (spec_.kind == LabTestKind::DirectTension) {
+        s += fmt::format("  Young's modulus E (E_t50)   {:10.4g} GPa\n", r.youngs_modulus / 1e9);
+        s += fmt::format("  tensile strength            {:10.4g} MPa at strain {:.4g}\n", r.peak_stress / 1e6, r.strain_at_peak);
+    } else {
+        s += fmt::format("  tensile strength 2F/(pi D t) {:9.4g} MPa\n", r.peak_stress / 1e6);
+    }
+    s += fmt::format("  platen/grip speed           {:10.4g} m/s each\n", spec_.loading_speed);
+    return s;
+}
+
+template class LabTest<2>;
+template class LabTest<3>;
+
+}  // namespace rockdem
