@@ -11,6 +11,7 @@ add_library(rockdem_core STATIC
   io/output.cpp
   scenario/run.cpp
   scenario/lab_test.cpp
+  scenario/cutting.cpp
 )
 add_library(rockdem::core ALIAS rockdem_core)
 target_include_directories(rockdem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

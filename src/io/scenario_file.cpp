@@ -14,6 +14,8 @@
 #include <toml++/toml.h>
 
 #include "core/error.hpp"
+#include "analysis/analytical.hpp"
+#include "scenario/cutting.hpp"
 #include "scenario/lab_test.hpp"
 #include "specimen/packing.hpp"
 
@@ -249,7 +251,7 @@ void apply_override(toml::table& root, const std::string& assignment) {
 }
 
 
-const std::vector<std::string> kScenarioTypes = {"free", "compression", "tension", "brazilian"};
+const std::vector<std::string> kScenarioTypes = {"free", "compression", "tension", "brazilian", "cutting"};
 
 /// [specimen]: generate a dense random packing, or import one from CSV, and bond it.
 template <int D>
@@ -282,6 +284,28 @@ std::unique_ptr<Experiment<D>> read_experiment(TableReader& root, World<D>& w, c
         spec.side_band = s.number("side_band", non_negative("m"), 0.0);
         if constexpr (D == 3) spec.cross_section = s.number("cross_section", non_negative("m^2"), 0.0);
         e = std::make_unique<LabTest<D>>(spec);
+    } else if (type == "cutting") {
+        CuttingSpec c;
+        c.rock_material = rock_material;
+        const char* k_unit = D == 2 ? "Pa (N/m per m)" : "N/m";
+        c.rake_angle = degrees_to_radians(s.number("rake_angle_deg", Range{-90, 90, true, true, "deg"}, 30.0));
+        c.clearance_angle = degrees_to_radians(s.number("clearance_angle_deg", Range{0, 90, false, true, "deg"}, 10.0));
+        c.tip_radius = s.number("tip_radius", non_negative("m"), 0.0);
+        c.depth = s.number("depth", positive("m"), c.depth);
+        c.speed = s.number("speed", positive("m/s"), c.speed);
+        c.tool_height = s.number("tool_height", non_negative("m"), 0.0);
+        c.start_gap = s.number("start_gap", non_negative("m"), 0.0);
+        c.cut_length = s.number("cut_length", non_negative("m"), 0.0);
+        c.support_thickness = s.number("support_thickness", non_negative("m"), 0.0);
+        c.tool_normal_stiffness = s.number("tool_normal_stiffness", positive(k_unit), c.tool_normal_stiffness);
+        c.tool_shear_stiffness = s.number("tool_shear_stiffness", non_negative(k_unit), c.tool_normal_stiffness);
+        c.tool_friction = s.number("tool_friction", non_negative(""), c.tool_friction);
+        c.rock_tensile_strength = s.number("rock_tensile_strength", positive("Pa"), c.rock_tensile_strength);
+        c.rock_compressive_strength = s.number("rock_compressive_strength", positive("Pa"), c.rock_compressive_strength);
+        c.stress_distribution_factor = s.number("stress_distribution_factor", non_negative(""), 1.0);
+        c.min_chip_particles = s.integer("min_chip_particles", 1, 1'000'000'000, c.min_chip_particles);
+        c.fragment_interval = s.integer("fragment_interval", 1, 1'000'000'000, c.fragment_interval);
+        e = std::make_unique<CuttingTest<D>>(c);
     }
     s.finish();
     (void)w;
@@ -646,7 +670,7 @@ Scenario read_scenario(const std::string& text, const std::string& file_name, co
             if (!ty->is_string()) throw InputError(file_name, "scenario.type", "must be a string", line_of(*ty));
             sc.type = std::string(*ty->value<std::string>());
             if (std::find(kScenarioTypes.begin(), kScenarioTypes.end(), sc.type) == kScenarioTypes.end())
-                throw InputError(file_name, "scenario.type", "\"" + sc.type + "\" is not one of \"free\", \"compression\", \"tension\", \"brazilian\"", line_of(*ty));
+                throw InputError(file_name, "scenario.type", "\"" + sc.type + "\" is not one of \"free\", \"compression\", \"tension\", \"brazilian\", \"cutting\"", line_of(*ty));
         }
     }
     auto finish = [&](auto& w, auto tag) {

@@ -1,0 +1,85 @@
+// Rock cutting by a rigid tool (section 7): a drag tool of rake angle alpha and clearance angle gamma moves
+// through the specimen at depth of cut d and speed v. The specimen's bottom and far side are held (fixed
+// particles). Every step records the cutting force (along the cut), the normal force (perpendicular), the
+// tool's displacement and work, and the broken bonds; chips are the bonded fragments that come loose from
+// the supported rock. The analytical forces of Evans (1) and Nishimatsu (2) are computed beside them.
+// 2D: the tool is 1 m wide; forces are per metre (N/m), energies J/m, specific energy J/m^3.
+#pragma once
+
+#include <vector>
+
+#include "scenario/experiment.hpp"
+
+namespace rockdem {
+
+struct CuttingSpec {
+    Index rock_material = 0;
+    real rake_angle = 0.5235987755982988;  ///< alpha [rad] (paper: 30 deg); positive leans the rake face back
+    real clearance_angle = 0.17453292519943295;  ///< gamma [rad] between the clearance face and the cut surface
+    real tip_radius = 0;        ///< [m]; 0: a sharp tip
+    real depth = 0.03;          ///< d [m] below the specimen's highest point
+    real speed = 4.0;           ///< v [m/s] along +x
+    real tool_height = 0;       ///< rake face height above the tip [m]; 0: 2 d + 10 mm
+    real start_gap = 0;         ///< gap between the tip and the specimen's front face at t = 0 [m]; 0: r_max
+    real cut_length = 0;        ///< travel of the tip into the specimen [m]; 0: up to 2 d before the far support
+    real support_thickness = 0; ///< thickness of the fixed bottom and far-side layers [m]; 0: 2 r_max
+    real tool_normal_stiffness = 2e10;  ///< k_n^rt [Pa in 2D, N/m in 3D]
+    real tool_shear_stiffness = 2e10;   ///< k_t^rt
+    real tool_friction = 0.3;           ///< mu^rt
+    real rock_tensile_strength = 12.7e6;     ///< sigma_t for Evans and Nishimatsu [Pa]
+    real rock_compressive_strength = 60e6;   ///< sigma_c for Nishimatsu [Pa]
+    real stress_distribution_factor = 1.0;   ///< n of Nishimatsu
+    long min_chip_particles = 5;             ///< a detached fragment of at least this many particles is a chip
+    long fragment_interval = 100;            ///< steps between fragment (chip) checks
+};
+
+/// One chip: a group of particles that came loose from the supported rock together.
+struct ChipEvent {
+    real time = 0;          ///< [s]
+    real tool_travel = 0;   ///< tool displacement at the split [m]
+    long particles = 0;
+    real area = 0;          ///< total particle area (2D, m^2) or volume (3D, m^3)
+    real cutting_force_peak = 0;  ///< the largest cutting force since the previous chip [N/m]
+};
+
+template <int D>
+class CuttingTest : public Experiment<D> {
+public:
+    explicit CuttingTest(CuttingSpec spec) : spec_(spec) {}
+    std::string type() const override { return "cutting"; }
+    void setup(World<D>& world) override;
+    void before_step(World<D>& world) override;
+    void after_step(const World<D>& world) override;
+    bool finished() const override { return finished_; }
+    real time_limit(const World<D>& world) const override;
+    std::vector<std::string> history_columns() const override;
+    std::vector<real> history_values() const override;
+    nlohmann::json results(const World<D>& world) const override;
+    std::string result_table(const World<D>& world) const override;
+    void write_files(const World<D>& world, const std::string& dir) const override;
+
+    const std::vector<ChipEvent>& chips() const { return chips_; }
+    const std::vector<Vec<D>>& tool_outline() const { return outline_; }
+    Index tool_wall() const { return tool_; }
+    real evans_force() const;
+    real nishimatsu_force(real friction_angle) const;
+
+private:
+    void find_chips(const World<D>& world);
+    CuttingSpec spec_;
+    Index tool_ = -1;
+    std::vector<Vec<D>> outline_;     ///< tool polygon at t = 0 (2D)
+    std::vector<std::uint8_t> support_;  ///< per particle: 1 when fixed support
+    std::vector<real> detached_at_;   ///< per particle: time it came loose from the supported rock, or -1
+    std::vector<ChipEvent> chips_;
+    real front_ = 0, top_ = 0, far_ = 0, width_ = 1.0;
+    real travel_to_contact_ = 0, travel_end_ = 0;
+    long bonds_initial_ = 0;
+    // Force history
+    std::vector<real> time_, travel_, cutting_force_, normal_force_;
+    real peak_since_chip_ = 0;
+    real cutting_ = 0, normal_ = 0, travel_now_ = 0, work_ = 0;
+    bool finished_ = false;
+};
+
+}  // namespace rockdem
