@@ -1,6 +1,7 @@
 # rockdem_core: the whole library, one static archive; src/ is the include root.
 add_library(rockdem_core STATIC
   analysis/analytical.cpp
+  core/threads.cpp
   analysis/fragments.cpp
   analysis/stress_strain.cpp
   geometry/wall.cpp
@@ -12,6 +13,7 @@ add_library(rockdem_core STATIC
   scenario/run.cpp
   scenario/lab_test.cpp
   scenario/cutting.cpp
+  scenario/builtin.cpp
 )
 add_library(rockdem::core ALIAS rockdem_core)
 target_include_directories(rockdem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,5 +1,6 @@
 // rockdem: the command line. Errors become exit codes here only: 2 for bad input, 1 for a failed run.
 #include <atomic>
+#include <fstream>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
@@ -11,7 +12,9 @@
 
 #include "analysis/analytical.hpp"
 #include "core/error.hpp"
+#include "core/threads.hpp"
 #include "io/scenario_file.hpp"
+#include "scenario/builtin.hpp"
 #include "scenario/run.hpp"
 
 namespace {
@@ -28,7 +31,16 @@ int main(int argc, char** argv) {
     std::string scenario_path, out_dir;
     std::vector<std::string> overrides;
     bool quiet = false;
-    run->add_option("scenario", scenario_path, "Scenario file (TOML)")->required();
+    run->add_option("scenario", scenario_path,
+                    "Scenario file (TOML) or built-in scenario name (see `rockdem list`); default: paper-cutting");
+    int threads = 0;
+    run->add_option("--threads", threads, "OpenMP threads (default: all cores; results are identical for any count)")
+        ->check(CLI::Range(1, 1024));
+
+    auto* list = app.add_subcommand("list", "List the built-in scenarios");
+    auto* show = app.add_subcommand("show", "Print a built-in scenario as a scenario file");
+    std::string show_name;
+    show->add_option("name", show_name, "Built-in scenario name")->required();
     run->add_option("--out", out_dir, "Output folder (default runs/<scenario name>)");
     run->add_option("--set", overrides, "Override a key: section.key=value (TOML value), repeatable");
     run->add_flag("--quiet", quiet, "No progress output");
@@ -114,8 +126,25 @@ int main(int argc, char** argv) {
                                          force / 1e6, width == 1.0 ? " per metre of tool width" : "");
             return 0;
         }
+        if (list->parsed()) {
+            for (const auto& b : rockdem::builtin_scenarios()) std::cout << fmt::format("{:<20} {}\n", b.name, b.description);
+            return 0;
+        }
+        if (show->parsed()) {
+            const auto* b = rockdem::find_builtin_scenario(show_name);
+            if (!b) throw rockdem::InputError("", show_name, "no built-in scenario of this name (see `rockdem list`)");
+            std::cout << b->text;
+            return 0;
+        }
         if (run->parsed()) {
-            rockdem::Scenario sc = rockdem::load_scenario_file(scenario_path, overrides);
+            if (scenario_path.empty()) scenario_path = "paper-cutting";
+            rockdem::Scenario sc;
+            if (const auto* b = rockdem::find_builtin_scenario(scenario_path); b && !std::ifstream(scenario_path)) {
+                sc = rockdem::read_scenario(b->text, b->name, overrides);
+            } else {
+                sc = rockdem::load_scenario_file(scenario_path, overrides);
+            }
+            if (threads > 0) rockdem::set_thread_count(threads);
             rockdem::RunOptions opt;
             opt.out_dir = out_dir.empty() ? "runs/" + sc.name : out_dir;
             opt.quiet = quiet;

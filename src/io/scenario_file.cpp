@@ -331,6 +331,7 @@ std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
         if (has_duration) sc.control.duration = s.number("duration", positive("s"));
         if (has_steps) sc.control.steps = s.integer("steps", 0, 4'000'000'000L);
         sc.control.output_interval = s.integer("output_interval", 1, 1'000'000'000L, 100);
+        sc.control.threads = int(s.integer("threads", 0, 1024, 0));
         w.settings.gravity = s.vector<D>("gravity", Vec<D>{});
         const toml::node* dt = s.node("time_step");
         if (!dt || (dt->is_string() && *dt->value<std::string>() == "auto")) {

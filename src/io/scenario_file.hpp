@@ -19,6 +19,7 @@ struct RunControl {
     real duration = -1;       ///< simulated time [s], or -1 when `steps` is given
     /// An experiment without steps or duration runs until its stop rule, or this simulated time [s].
     long output_interval = 100;  ///< steps between rows of history.csv
+    int threads = 0;             ///< OpenMP threads; 0: the default (all cores)
 };
 
 struct Scenario {

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "core/threads.hpp"
 #include "io/output.hpp"
 
 namespace rockdem {
@@ -95,6 +96,7 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
     s["elastic_energy"] = world.elastic_energy();
     s["neighbour_rebuilds"] = world.neighbour_rebuilds();
     s["wall_seconds"] = wall_seconds;
+    s["threads"] = thread_count();
     s["particle_steps_per_second"] = wall_seconds > 0 ? double(world.particles.size()) * double(done) / wall_seconds : 0.0;
     nlohmann::json walls = nlohmann::json::array();
     for (std::size_t w = 0; w < world.walls.size(); ++w) {
@@ -124,6 +126,7 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
 }  // namespace
 
 nlohmann::json run_scenario(Scenario& scenario, const RunOptions& options) {
+    if (scenario.control.threads > 0) set_thread_count(scenario.control.threads);
     if (scenario.dimension == 2)
         return run_world(scenario, *std::get<std::unique_ptr<World<2>>>(scenario.world),
                          std::get<std::unique_ptr<Experiment<2>>>(scenario.experiment).get(), options);

@@ -1,0 +1,133 @@
+#include "scenario/builtin.hpp"
+
+namespace rockdem {
+
+namespace {
+
+// The paper's rock (section 6): 109 x 109 mm, 2100 randomly compacted discs of radii 1-1.5 mm, and its
+// micro-parameters k_n = k_t = 20 GPa, mu = 0.839, R_n = 0.1 MN/m, R_t = 1 MN/m, alpha = 0.2.
+const char* kPaperRock = R"(
+[[materials]]
+name = "rock"
+density = 2650.0                # kg/m^3 (sandstone; the paper does not give it)
+translational_damping = 0.2     # alpha^t of Eq. (16)
+rotational_damping = 0.2        # alpha^r
+
+[[interactions]]
+materials = ["rock", "rock"]
+normal_stiffness = 2e10         # k_n [Pa = N/m per m of thickness], one spring per contact
+shear_stiffness = 2e10          # k_t [Pa]
+friction_coefficient = 0.839    # mu after breakage
+bond_tensile_strength = 1e5     # R_n [N/m]
+bond_shear_strength = 1e6       # R_t [N/m]
+)";
+
+const char* kPaperSpecimen = R"(
+[specimen]
+material = "rock"
+shape = "box"
+size = [0.109, 0.109]           # m
+radius_min = 0.001              # m
+radius_max = 0.0015             # m
+count = 2100                    # the paper's count: solid fraction ~0.87-0.88, above random close packing
+seed = 1
+)";
+
+std::string compose(const std::string& head, const std::string& specimen) { return head + specimen + kPaperRock; }
+
+std::vector<BuiltinScenario> make() {
+    std::vector<BuiltinScenario> v;
+    v.push_back({"paper-cutting",
+                 "the paper's 2D rock cutting (section 7): rake 30 deg, depth 30 mm, 4 m/s, tool-rock k = 20 GPa, mu = 0.3",
+                 compose(R"(# rockdem built-in scenario: paper-cutting
+# The paper's 2D rock cutting case (section 7). Per metre of tool width.
+[simulation]
+dimension = 2
+thickness = 1.0                 # m: 2D forces are per metre
+time_step = "auto"              # safety x the critical time step estimate (Eqs. 10-11)
+output_interval = 50            # steps between history rows
+
+[scenario]
+type = "cutting"
+rake_angle_deg = 30.0
+clearance_angle_deg = 10.0      # not given in the paper
+depth = 0.03                    # m
+speed = 4.0                     # m/s
+tool_normal_stiffness = 2e10    # k_n^rt [Pa]
+tool_shear_stiffness = 2e10     # k_t^rt [Pa]
+tool_friction = 0.3             # mu^rt
+rock_tensile_strength = 12.7e6  # Pa: the paper's direct tension result, for Evans (1) and Nishimatsu (2)
+rock_compressive_strength = 60e6
+)",
+                         kPaperSpecimen)});
+    v.push_back({"paper-compression",
+                 "the paper's unconfined compression test (section 6): 109 x 109 mm between rigid platens",
+                 compose(R"(# rockdem built-in scenario: paper-compression
+# Unconfined compression of the paper's specimen between rigid, frictionless platens (section 6).
+[simulation]
+dimension = 2
+time_step = "auto"
+output_interval = 200
+
+[scenario]
+type = "compression"
+loading_speed = 0.05            # m/s each platen: quasi-static (the paper's 1 mm/s would take 50x the steps)
+stop_fraction = 0.7             # stop once the stress has fallen to 70% of the peak
+)",
+                         kPaperSpecimen)});
+    v.push_back({"paper-tension",
+                 "the paper's direct tension test (section 6): end layers held by the grips and pulled apart",
+                 compose(R"(# rockdem built-in scenario: paper-tension
+# Direct tension of the paper's specimen: the end layers are gripped and pulled apart (section 6).
+[simulation]
+dimension = 2
+time_step = "auto"
+output_interval = 100
+
+[scenario]
+type = "tension"
+loading_speed = 0.05            # m/s each grip
+stop_fraction = 0.5
+)",
+                         kPaperSpecimen)});
+    v.push_back({"paper-brazilian",
+                 "a Brazilian test of a 109 mm disc of the paper's rock between rigid platens",
+                 compose(R"(# rockdem built-in scenario: paper-brazilian
+# Brazilian (indirect tension) test: a disc of the paper's rock between platens; sigma_t = 2F/(pi D t).
+[simulation]
+dimension = 2
+time_step = "auto"
+output_interval = 100
+
+[scenario]
+type = "brazilian"
+loading_speed = 0.05            # m/s each platen
+stop_fraction = 0.7
+)",
+                         R"(
+[specimen]
+material = "rock"
+shape = "circle"
+size = [0.109]                  # m: diameter
+radius_min = 0.001
+radius_max = 0.0015
+solid_fraction = 0.87           # as dense as the paper's square specimen
+seed = 1
+)")});
+    return v;
+}
+
+}  // namespace
+
+const std::vector<BuiltinScenario>& builtin_scenarios() {
+    static const std::vector<BuiltinScenario> all = make();
+    return all;
+}
+
+const BuiltinScenario* find_builtin_scenario(const std::string& name) {
+    for (const auto& b : builtin_scenarios())
+        if (b.name == name) return &b;
+    return nullptr;
+}
+
+}  // namespace rockdem

@@ -1,0 +1,20 @@
+// Built-in scenarios: the paper's set-ups as complete scenario files, listed by `rockdem list`, written out
+// by `rockdem show NAME`, and run by `rockdem run NAME` (`rockdem run` alone runs paper-cutting).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace rockdem {
+
+struct BuiltinScenario {
+    std::string name;
+    std::string description;
+    std::string text;  ///< the scenario file (TOML)
+};
+
+const std::vector<BuiltinScenario>& builtin_scenarios();
+/// nullptr if there is no built-in of that name.
+const BuiltinScenario* find_builtin_scenario(const std::string& name);
+
+}  // namespace rockdem
