@@ -1,5 +1,8 @@
 // rockdem: the command line. Errors become exit codes here only: 2 for bad input, 1 for a failed run.
+#include <unistd.h>
+
 #include <atomic>
+#include <chrono>
 #include <fstream>
 #include <csignal>
 #include <cstdio>
@@ -20,6 +23,40 @@
 namespace {
 std::atomic<bool> g_stop{false};
 void on_interrupt(int) { g_stop = true; }
+
+/// Progress of a long run on stderr: a bar redrawn in place on a terminal, a plain line every 5 s otherwise.
+class ProgressReporter {
+public:
+    explicit ProgressReporter(bool terminal) : terminal_(terminal), start_(std::chrono::steady_clock::now()) {}
+    void operator()(double t, long done, long total) {
+        const auto now = std::chrono::steady_clock::now();
+        const double elapsed = std::chrono::duration<double>(now - start_).count();
+        if (!terminal_ && elapsed - last_ < 5.0) return;
+        last_ = elapsed;
+        const double fraction = total > 0 ? double(done) / double(total) : 0.0;
+        const double rate = elapsed > 0 ? double(done) / elapsed : 0.0;
+        const double eta = rate > 0 ? double(total - done) / rate : 0.0;
+        const std::string text = fmt::format("{:5.1f}%  t = {:.4g} s  step {}/{}  {:.0f} steps/s  ETA {:.0f} s", 100 * fraction, t,
+                                             done, total, rate, eta);
+        if (terminal_) {
+            const int width = 30, filled = int(fraction * width);
+            std::fprintf(stderr, "\r[%s%s] %s   ", std::string(std::size_t(filled), '=').c_str(),
+                         std::string(std::size_t(width - filled), ' ').c_str(), text.c_str());
+        } else {
+            std::fprintf(stderr, "%s\n", text.c_str());
+        }
+        std::fflush(stderr);
+        drew_ = true;
+    }
+    ~ProgressReporter() = default;
+    bool terminal() const { return terminal_; }
+
+private:
+    bool terminal_;
+    std::chrono::steady_clock::time_point start_;
+    double last_ = -1e9;
+    bool drew_ = false;
+};
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -150,12 +187,9 @@ int main(int argc, char** argv) {
             opt.quiet = quiet;
             std::signal(SIGINT, on_interrupt);
             opt.stop_requested = [] { return g_stop.load(); };
-            if (!quiet)
-                opt.progress = [](double t, long done, long total) {
-                    std::fprintf(stderr, "t = %.6g s, step %ld of %ld (%.0f%%)\n", t, done, total,
-                                 100.0 * double(done) / double(std::max(1L, total)));
-                };
+            if (!quiet) opt.progress = ProgressReporter(isatty(STDERR_FILENO) != 0);
             const auto summary = rockdem::run_scenario(sc, opt);
+            if (!quiet && isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
             for (const auto& n : summary["notices"]) std::cerr << n.get<std::string>() << '\n';
             if (!quiet && summary.contains("result_table")) std::cout << summary["result_table"].get<std::string>();
             if (!quiet)

@@ -59,9 +59,9 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
                 ++done;
                 break;
             }
-            if (opt.progress && (done & 255) == 0) {
+            if (opt.progress && (done & 63) == 0) {
                 const auto now = std::chrono::steady_clock::now();
-                if (now - last_report > std::chrono::seconds(2)) {
+                if (now - last_report > std::chrono::milliseconds(500)) {
                     opt.progress(world.time(), done + 1, total_steps);
                     last_report = now;
                 }
