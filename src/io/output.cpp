@@ -93,11 +93,27 @@ void write_broken_bonds_csv(const std::string& path, const World<D>& world) {
     }
 }
 
+template <int D>
+void write_specimen_csv(const std::string& path, const World<D>& world) {
+    std::ofstream out = open_or_throw(path);
+    out << (D == 2 ? "x,y" : "x,y,z") << ",radius,material,fixed\n";
+    const auto& p = world.particles;
+    for (Index i = 0; i < p.size(); ++i) {
+        std::string row;
+        for (int k = 0; k < D; ++k) row += fmt::format("{:.17g},", p.initial_position[i][k]);
+        row += fmt::format("{:.17g},{},{}\n", p.radius[i], world.materials[std::size_t(p.material[i])].name,
+                           p.constraint[i] == Constraint::Fixed ? 1 : 0);
+        out << row;
+    }
+}
+
 template class HistoryWriter<2>;
 template class HistoryWriter<3>;
 template void write_particles_csv<2>(const std::string&, const World<2>&);
 template void write_particles_csv<3>(const std::string&, const World<3>&);
 template void write_broken_bonds_csv<2>(const std::string&, const World<2>&);
 template void write_broken_bonds_csv<3>(const std::string&, const World<3>&);
+template void write_specimen_csv<2>(const std::string&, const World<2>&);
+template void write_specimen_csv<3>(const std::string&, const World<3>&);
 
 }  // namespace rockdem

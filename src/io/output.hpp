@@ -27,6 +27,9 @@ template <int D>
 void write_particles_csv(const std::string& path, const World<D>& world);
 template <int D>
 void write_broken_bonds_csv(const std::string& path, const World<D>& world);
+/// The specimen as rockdem (and other codes) import it: x,y[,z],radius,material,fixed, at the initial positions.
+template <int D>
+void write_specimen_csv(const std::string& path, const World<D>& world);
 
 /// "N/m" in 2D (per metre of thickness), "N" in 3D; likewise for energy and moment.
 template <int D>

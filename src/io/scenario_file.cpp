@@ -251,6 +251,58 @@ void apply_override(toml::table& root, const std::string& assignment) {
 }
 
 
+/// `include = ["other.toml", ...]`: merge other files into this one. Arrays of tables ([[materials]],
+/// [[interactions]], ...) are concatenated, included first; in tables, the including file's keys win.
+void merge_into(toml::table& into, const toml::table& from) {
+    for (auto&& [k, v] : from) {
+        toml::node* mine = into.get(k.str());
+        if (!mine) {
+            into.insert(k.str(), v);
+        } else if (mine->is_table() && v.is_table()) {
+            merge_into(*mine->as_table(), *v.as_table());
+        } else if (mine->is_array_of_tables() && v.is_array_of_tables()) {
+            toml::array merged = *v.as_array();
+            for (auto& e : *mine->as_array()) merged.push_back(e);
+            into.insert_or_assign(k.str(), merged);
+        }
+    }
+}
+
+void apply_includes(toml::table& root, const std::string& file_name, int depth) {
+    const toml::node* inc = root.get("include");
+    if (!inc) return;
+    if (depth > 8) throw InputError(file_name, "include", "includes nest more than 8 deep (a loop?)");
+    std::vector<std::string> paths;
+    if (inc->is_string()) {
+        paths.emplace_back(*inc->value<std::string>());
+    } else if (inc->is_array()) {
+        for (auto& e : *inc->as_array()) {
+            if (!e.is_string()) throw InputError(file_name, "include", "must be a file name or an array of file names", line_of(e));
+            paths.emplace_back(*e.value<std::string>());
+        }
+    } else {
+        throw InputError(file_name, "include", "must be a file name or an array of file names", line_of(*inc));
+    }
+    const int line = line_of(*inc);
+    root.erase("include");
+    for (std::string path : paths) {
+        if (!path.empty() && path[0] != '/')
+            path = (std::filesystem::path(file_name).parent_path() / path).string();
+        std::ifstream in(path);
+        if (!in) throw InputError(file_name, "include", "cannot open '" + path + "'", line);
+        std::stringstream ss;
+        ss << in.rdbuf();
+        toml::table other;
+        try {
+            other = toml::parse(ss.str(), path);
+        } catch (const toml::parse_error& e) {
+            throw InputError(path, "", "TOML syntax error: " + std::string(e.description()), int(e.source().begin.line));
+        }
+        apply_includes(other, path, depth + 1);
+        merge_into(root, other);
+    }
+}
+
 const std::vector<std::string> kScenarioTypes = {"free", "compression", "tension", "brazilian", "cutting"};
 
 /// [specimen]: generate a dense random packing, or import one from CSV, and bond it.
@@ -515,6 +567,7 @@ void read_specimen(TableReader& root, World<D>& w, Scenario& sc,
     std::vector<Vec<D>> positions;
     std::vector<real> radii;
     std::vector<std::uint8_t> fixed;
+    std::vector<Index> materials_of;
     if (r.has("file")) {
         std::string path = r.string("file");
         if (!path.empty() && path[0] != '/' && !root.file().empty())
@@ -541,7 +594,7 @@ void read_specimen(TableReader& root, World<D>& w, Scenario& sc,
         const char* names[3] = {"x", "y", "z"};
         int cx[3] = {-1, -1, -1};
         for (int k = 0; k < D; ++k) cx[k] = column(names[k]);
-        const int cr = column("radius"), cf = column("fixed");
+        const int cr = column("radius"), cf = column("fixed"), cm = column("material");
         for (int k = 0; k < D; ++k)
             if (cx[k] < 0) r.fail("file", fmt::format("{}: the header needs columns {} and radius", path, D == 2 ? "x,y" : "x,y,z"));
         if (cr < 0) r.fail("file", path + ": the header needs a radius column");
@@ -572,6 +625,14 @@ void read_specimen(TableReader& root, World<D>& w, Scenario& sc,
             positions.push_back(x);
             radii.push_back(radius);
             fixed.push_back(cf >= 0 && value(cf) != 0 ? 1 : 0);
+            Index m = material;
+            if (cm >= 0 && cm < int(cells.size())) {
+                std::string name = cells[std::size_t(cm)];
+                while (!name.empty() && (name.back() == '\r' || name.back() == ' ')) name.pop_back();
+                m = w.find_material(name);
+                if (m < 0) throw InputError(path, "material", fmt::format("row {}: unknown material '{}'", row, name), int(row));
+            }
+            materials_of.push_back(m);
         }
         if (positions.empty()) r.fail("file", path + " lists no particles");
         sc.specimen = {{"source", path}, {"count", positions.size()}};
@@ -614,6 +675,7 @@ void read_specimen(TableReader& root, World<D>& w, Scenario& sc,
         positions = std::move(pk.position);
         radii = std::move(pk.radius);
         fixed.assign(radii.size(), 0);
+        materials_of.assign(radii.size(), material);
         sc.specimen = {{"source", "generated"},
                        {"method", "staged radius growth with FIRE overlap relaxation"},
                        {"count", pk.stats.count},
@@ -622,12 +684,17 @@ void read_specimen(TableReader& root, World<D>& w, Scenario& sc,
                        {"mean_overlap_over_mean_radius", pk.stats.mean_overlap},
                        {"max_overlap_over_radius", pk.stats.max_overlap},
                        {"generation_seconds", pk.stats.seconds}};
+        if (pk.stats.mean_overlap > 0.05)
+            w.notices.push_back(fmt::format(
+                "warning: specimen: {} particles at solid fraction {:.3f} overlap by {:.1f}% of the mean radius on average "
+                "(far above random close packing); bonds are stress-free, but broken pairs will push apart hard",
+                pk.stats.count, pk.stats.solid_fraction, 100 * pk.stats.mean_overlap));
     }
     for (std::size_t k = 0; k < positions.size(); ++k) {
         ParticleSpec<D> ps;
         ps.position = positions[k];
         ps.radius = radii[k];
-        ps.material = material;
+        ps.material = materials_of[k];
         ps.constraint = fixed[k] ? Constraint::Fixed : Constraint::Free;
         w.add_particle(ps);
     }
@@ -652,6 +719,7 @@ Scenario read_scenario(const std::string& text, const std::string& file_name, co
     } catch (const toml::parse_error& e) {
         throw InputError(file_name, "", "TOML syntax error: " + std::string(e.description()), int(e.source().begin.line));
     }
+    apply_includes(root_table, file_name, 0);
     for (const auto& o : overrides) apply_override(root_table, o);
 
     Scenario sc;

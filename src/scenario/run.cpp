@@ -32,6 +32,7 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
     if (sc.control.steps < 0 && duration < 0) duration = experiment ? experiment->time_limit(world) : 0.0;
     const long total_steps = sc.control.steps >= 0 ? sc.control.steps : long(std::ceil(duration / world.time_step() - 1e-9));
     const long bonds_initial = world.intact_bond_count();
+    write_specimen_csv(dir + "specimen.csv", world);
     HistoryWriter<D> history(dir + "history.csv", world,
                              experiment ? experiment->history_columns() : std::vector<std::string>{});
     auto write_history_row = [&] { history.write_row(world, experiment ? experiment->history_values() : std::vector<real>{}); };

@@ -1,0 +1,777 @@
+#include "io/picture.hpp"
+
+#include <cairo.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <numbers>
+#include <numeric>
+
+#include "analysis/fragments.hpp"
+#include "core/error.hpp"
+
+namespace rockdem {
+
+namespace {
+
+// ---- colours and drawing helpers ---------------------------------------------------------------------
+
+struct Rgb {
+    double r = 0, g = 0, b = 0;
+};
+
+constexpr Rgb kBackground{1.0, 1.0, 1.0};
+constexpr Rgb kInk{0.13, 0.14, 0.16};          // text, axes
+constexpr Rgb kMutedInk{0.38, 0.40, 0.44};     // secondary text
+constexpr Rgb kIntact{0.74, 0.75, 0.77};       // rock with all its bonds
+constexpr Rgb kHeld{0.52, 0.55, 0.61};         // fixed or driven particles
+constexpr Rgb kSomeBroken{0.99, 0.63, 0.13};   // one broken bond of many
+constexpr Rgb kAllBroken{0.72, 0.06, 0.05};    // every bond broken
+constexpr Rgb kLoose{0.87, 0.78, 0.58};        // single-particle fragments (crushed rock)
+constexpr Rgb kCrack{0.08, 0.08, 0.10};
+constexpr Rgb kWall{0.20, 0.22, 0.26};
+constexpr Rgb kWallFill{0.36, 0.39, 0.45};
+
+/// Qualitative palette (Tableau 10 without its grey).
+constexpr Rgb kPalette[] = {{0.122, 0.467, 0.706}, {0.839, 0.153, 0.157}, {0.173, 0.627, 0.173},
+                            {1.000, 0.498, 0.055}, {0.580, 0.404, 0.741}, {0.549, 0.337, 0.294},
+                            {0.890, 0.467, 0.761}, {0.737, 0.741, 0.133}, {0.090, 0.745, 0.812}};
+constexpr int kPaletteSize = int(sizeof(kPalette) / sizeof(kPalette[0]));
+
+Rgb mix(const Rgb& a, const Rgb& b, double t) {
+    t = std::clamp(t, 0.0, 1.0);
+    return {a.r + (b.r - a.r) * t, a.g + (b.g - a.g) * t, a.b + (b.b - a.b) * t};
+}
+Rgb scaled(const Rgb& a, double f) { return {a.r * f, a.g * f, a.b * f}; }
+
+/// Viridis, sampled at 9 points and interpolated linearly.
+Rgb viridis(double t) {
+    static constexpr Rgb k[] = {{0.267, 0.005, 0.329}, {0.283, 0.141, 0.458}, {0.254, 0.265, 0.530},
+                                {0.207, 0.372, 0.553}, {0.164, 0.471, 0.558}, {0.128, 0.567, 0.551},
+                                {0.135, 0.659, 0.518}, {0.267, 0.749, 0.441}, {0.478, 0.821, 0.318},
+                                {0.741, 0.873, 0.150}, {0.993, 0.906, 0.144}};
+    constexpr int n = int(sizeof(k) / sizeof(k[0]));
+    if (!std::isfinite(t)) t = 0;
+    t = std::clamp(t, 0.0, 1.0) * (n - 1);
+    const int a = std::min(int(t), n - 2);
+    return mix(k[a], k[a + 1], t - a);
+}
+
+void set_colour(cairo_t* cr, const Rgb& c, double alpha = 1.0) { cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha); }
+
+enum class Weight { Normal, Bold };
+
+/// Text with its left (align 0), centre (0.5) or right (1) end at x, baseline at y.
+void text(cairo_t* cr, double x, double y, const std::string& s, double size, const Rgb& colour, double align = 0,
+          Weight weight = Weight::Normal) {
+    cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
+                           weight == Weight::Bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_font_size(cr, size);
+    cairo_text_extents_t e;
+    cairo_text_extents(cr, s.c_str(), &e);
+    set_colour(cr, colour);
+    cairo_move_to(cr, x - align * e.x_advance, y);
+    cairo_show_text(cr, s.c_str());
+}
+
+double text_width(cairo_t* cr, const std::string& s, double size, Weight weight = Weight::Normal) {
+    cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
+                           weight == Weight::Bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_font_size(cr, size);
+    cairo_text_extents_t e;
+    cairo_text_extents(cr, s.c_str(), &e);
+    return e.x_advance;
+}
+
+/// An image surface and its context, written to a PNG at the end.
+class Canvas {
+public:
+    Canvas(int width, int height)
+        : surface_(cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height)), cr_(cairo_create(surface_)) {
+        if (cairo_surface_status(surface_) != CAIRO_STATUS_SUCCESS || cairo_status(cr_) != CAIRO_STATUS_SUCCESS)
+            throw RunError(fmt::format("cannot make a {} x {} px picture", width, height));
+        set_colour(cr_, kBackground);
+        cairo_paint(cr_);
+    }
+    ~Canvas() {
+        cairo_destroy(cr_);
+        cairo_surface_destroy(surface_);
+    }
+    Canvas(const Canvas&) = delete;
+    Canvas& operator=(const Canvas&) = delete;
+    cairo_t* cr() { return cr_; }
+    void save(const std::string& path) {
+        cairo_surface_flush(surface_);
+        if (cairo_surface_write_to_png(surface_, path.c_str()) != CAIRO_STATUS_SUCCESS)
+            throw RunError("cannot write " + path);
+    }
+
+private:
+    cairo_surface_t* surface_;
+    cairo_t* cr_;
+};
+
+/// "5 mm", "0.5 mm", "20 mm", "1 m" for a scale bar of `length` metres.
+std::string length_label(double length) {
+    if (length >= 1.0) return fmt::format("{:g} m", length);
+    return fmt::format("{:g} mm", std::round(length * 1e3 * 1e6) / 1e6);
+}
+
+/// A round length (1, 2 or 5 x 10^k) near `target`.
+double round_length(double target) {
+    if (!(target > 0)) return 1.0;
+    const double p = std::pow(10.0, std::floor(std::log10(target)));
+    const double m = target / p;
+    return (m < 1.5 ? 1.0 : m < 3.5 ? 2.0 : m < 7.5 ? 5.0 : 10.0) * p;
+}
+
+/// Clip the infinite line through p along t to the rectangle [x0, x1] x [y0, y1]; false if it misses.
+bool clip_line(double px, double py, double tx, double ty, double x0, double y0, double x1, double y1, double& ax,
+               double& ay, double& bx, double& by) {
+    double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
+    auto slab = [&](double p, double t, double a, double b) {
+        if (std::abs(t) < 1e-15) return p >= a && p <= b;
+        double s0 = (a - p) / t, s1 = (b - p) / t;
+        if (s0 > s1) std::swap(s0, s1);
+        lo = std::max(lo, s0), hi = std::min(hi, s1);
+        return lo <= hi;
+    };
+    if (!slab(px, tx, x0, x1) || !slab(py, ty, y0, y1)) return false;
+    ax = px + lo * tx, ay = py + lo * ty, bx = px + hi * tx, by = py + hi * ty;
+    return true;
+}
+
+// ---- the particle snapshot ---------------------------------------------------------------------------
+
+struct LegendEntry {
+    enum class Kind { Disc, Crack, Wall } kind;
+    Rgb colour;
+    std::string label;
+};
+
+/// View axes: horizontal h, vertical v, and the nearness axis (towards the viewer) h x v.
+template <int D>
+void view_axes(int view_axis, int& h, int& v) {
+    if constexpr (D == 2) {
+        (void)view_axis;
+        h = 0, v = 1;
+    } else {
+        switch (view_axis) {
+            case 0: h = 1, v = 2; break;
+            case 2: h = 0, v = 1; break;
+            default: h = 0, v = 2; break;
+        }
+    }
+}
+
+/// Sign and axis of the coordinate that grows towards the viewer: (h x v) is +/- one of the axes.
+template <int D>
+double nearness(const Vec<D>& x, int h, int v) {
+    if constexpr (D == 2) {
+        (void)x, (void)h, (void)v;
+        return 0;
+    } else {
+        Vec3 eh{}, ev{};
+        eh[h] = 1, ev[v] = 1;
+        return dot(x, cross(eh, ev));
+    }
+}
+
+}  // namespace
+
+template <int D>
+SnapshotFrame write_particle_snapshot(const std::string& path, const World<D>& world, Colouring colouring,
+                                      const std::string& title, const SnapshotOptions& options) {
+    const auto& p = world.particles;
+    const Index n = p.size();
+    SnapshotFrame frame;
+    int ha = 0, va = 1;
+    view_axes<D>(options.view_axis, ha, va);
+    frame.horizontal_axis = ha, frame.vertical_axis = va;
+
+    // ---- the view: the particles' box, widened to the finite walls near it -------------------------
+    double h0 = std::numeric_limits<double>::max(), h1 = std::numeric_limits<double>::lowest();
+    double v0 = h0, v1 = h1;
+    for (Index i = 0; i < n; ++i) {
+        h0 = std::min(h0, p.position[i][ha] - p.radius[i]), h1 = std::max(h1, p.position[i][ha] + p.radius[i]);
+        v0 = std::min(v0, p.position[i][va] - p.radius[i]), v1 = std::max(v1, p.position[i][va] + p.radius[i]);
+    }
+    if (n == 0) h0 = v0 = -0.5, h1 = v1 = 0.5;
+    {
+        const double wh = h1 - h0, wv = v1 - v0;
+        const double ch0 = h0 - 0.5 * wh, ch1 = h1 + 0.5 * wh, cv0 = v0 - 0.5 * wv, cv1 = v1 + 0.5 * wv;
+        for (const auto& pr : world.primitives) {
+            const int count = pr.kind == PrimitiveKind::Plane ? 0 : pr.kind == PrimitiveKind::Segment ? 2 : 3;
+            for (int c = 0; c < count; ++c) {
+                h0 = std::min(h0, std::max(ch0, pr.vertex[c][ha])), h1 = std::max(h1, std::min(ch1, pr.vertex[c][ha]));
+                v0 = std::min(v0, std::max(cv0, pr.vertex[c][va])), v1 = std::max(v1, std::min(cv1, pr.vertex[c][va]));
+            }
+        }
+    }
+    double size = std::max(h1 - h0, v1 - v0);
+    if (!(size > 0)) size = 1e-3;
+    h0 -= 0.03 * size, h1 += 0.03 * size, v0 -= 0.03 * size, v1 += 0.03 * size;
+    const double view_w = std::max(h1 - h0, 1e-3 * size), view_h = std::max(v1 - v0, 1e-3 * size);
+
+    // ---- the layout: title band, the view, the band with the scale bar and the legend --------------
+    const int long_side = std::max(options.long_side, 300);
+    const double pad = 24, top_band = 62, bottom_band = 64;
+    const double scale = std::min((long_side - 2 * pad) / view_w, (long_side - top_band - bottom_band) / view_h);
+    const double plot_w = view_w * scale, plot_h = view_h * scale;
+    frame.width = int(std::ceil(std::max(plot_w + 2 * pad, 0.64 * long_side)));
+    frame.height = int(std::ceil(plot_h + top_band + bottom_band));
+    frame.scale = scale;
+    const double left = 0.5 * (frame.width - plot_w);
+    frame.origin_x = left - scale * h0;
+    frame.origin_y = top_band + scale * v1;
+    auto px = [&](const Vec<D>& x) { return frame.pixel(x[ha], x[va]); };
+
+    Canvas canvas(frame.width, frame.height);
+    cairo_t* cr = canvas.cr();
+
+    // ---- colours ------------------------------------------------------------------------------------
+    std::vector<int> broken(std::size_t(n), 0);
+    for (const auto& e : world.broken_bonds) {
+        if (e.i >= 0 && e.i < n) ++broken[e.i];
+        if (e.j >= 0 && e.j < n) ++broken[e.j];
+    }
+    const std::vector<int> intact = world.intact_bonds_per_particle();
+    std::vector<Rgb> colour(std::size_t(n), kIntact);
+    std::vector<LegendEntry> legend;
+    double max_speed = 0;
+    Fragments fragments;
+    switch (colouring) {
+        case Colouring::IntactBondFraction: {
+            bool any_held = false, any_broken = false;
+            for (Index i = 0; i < n; ++i) {
+                if (broken[i] > 0) {
+                    // Share of the particle's bonds that have broken: orange for a first crack, red when loose.
+                    const double share = double(broken[i]) / double(broken[i] + intact[i]);
+                    colour[i] = mix(kSomeBroken, kAllBroken, (share - 0.1) / 0.9);
+                    any_broken = true;
+                } else if (p.constraint[i] != Constraint::Free) {
+                    colour[i] = kHeld;
+                    any_held = true;
+                }
+            }
+            legend.push_back({LegendEntry::Kind::Disc, kIntact, "all bonds intact"});
+            if (any_held) legend.push_back({LegendEntry::Kind::Disc, kHeld, "held"});
+            if (any_broken || !world.broken_bonds.empty()) {
+                legend.push_back({LegendEntry::Kind::Disc, kSomeBroken, "some bonds broken"});
+                legend.push_back({LegendEntry::Kind::Disc, kAllBroken, "all bonds broken"});
+            }
+            break;
+        }
+        case Colouring::Fragment: {
+            fragments = find_fragments<D>(n, world.contacts);
+            int chips = 0, loose = 0;
+            for (Index f = 1; f < fragments.count(); ++f) (fragments.size[f] > 1 ? chips : loose) += 1;
+            for (Index i = 0; i < n; ++i) {
+                const Index f = fragments.fragment_of[i];
+                if (f == 0)
+                    colour[i] = kIntact;
+                else if (fragments.size[f] == 1)
+                    colour[i] = kLoose;
+                else
+                    colour[i] = kPalette[(f - 1) % kPaletteSize];
+            }
+            if (n > 0) legend.push_back({LegendEntry::Kind::Disc, kIntact, fmt::format("largest fragment ({})", fragments.size[0])});
+            if (chips > 0) {
+                // Chips get palette colours in id order; show the first few.
+                legend.push_back({LegendEntry::Kind::Disc, kPalette[0], fmt::format("{} other fragment{}", chips, chips > 1 ? "s" : "")});
+            }
+            if (loose > 0) legend.push_back({LegendEntry::Kind::Disc, kLoose, fmt::format("{} single particle{}", loose, loose > 1 ? "s" : "")});
+            break;
+        }
+        case Colouring::Speed: {
+            for (Index i = 0; i < n; ++i) max_speed = std::max(max_speed, norm(p.velocity[i]));
+            for (Index i = 0; i < n; ++i) colour[i] = viridis(max_speed > 0 ? norm(p.velocity[i]) / max_speed : 0.0);
+            break;
+        }
+    }
+    if (!world.broken_bonds.empty()) legend.push_back({LegendEntry::Kind::Crack, kCrack, "broken bond"});
+    if (!world.walls.empty()) legend.push_back({LegendEntry::Kind::Wall, kWall, D == 2 ? "wall / tool" : "wall / tool"});
+
+    // ---- particles ------------------------------------------------------------------------------------
+    cairo_save(cr);
+    cairo_rectangle(cr, left, top_band, plot_w, plot_h);
+    cairo_clip(cr);
+    std::vector<Index> order(static_cast<std::size_t>(n));
+    std::iota(order.begin(), order.end(), 0);
+    if constexpr (D == 3)
+        std::stable_sort(order.begin(), order.end(), [&](Index a, Index b) {
+            return nearness<D>(p.position[a], ha, va) < nearness<D>(p.position[b], ha, va);
+        });
+    for (Index i : order) {
+        const auto c = px(p.position[i]);
+        const double r = p.radius[i] * scale;
+        const Rgb& col = colour[i];
+        cairo_new_path(cr);
+        cairo_arc(cr, c[0], c[1], std::max(r, 0.5), 0, 2 * std::numbers::pi);
+        if constexpr (D == 2) {
+            set_colour(cr, col);
+            if (r > 3) {
+                cairo_fill_preserve(cr);
+                set_colour(cr, scaled(col, 0.72));
+                cairo_set_line_width(cr, std::min(0.8, 0.12 * r));
+                cairo_stroke(cr);
+            } else {
+                cairo_fill(cr);
+            }
+        } else {
+            // Lit from the upper left: a highlight, the body colour, a dark rim.
+            cairo_pattern_t* g = cairo_pattern_create_radial(c[0] - 0.35 * r, c[1] - 0.35 * r, 0.05 * r, c[0], c[1], r);
+            const Rgb light = mix(col, Rgb{1, 1, 1}, 0.55), rim = scaled(col, 0.45);
+            cairo_pattern_add_color_stop_rgb(g, 0.0, light.r, light.g, light.b);
+            cairo_pattern_add_color_stop_rgb(g, 0.55, col.r, col.g, col.b);
+            cairo_pattern_add_color_stop_rgb(g, 1.0, rim.r, rim.g, rim.b);
+            cairo_set_source(cr, g);
+            cairo_fill(cr);
+            cairo_pattern_destroy(g);
+        }
+    }
+
+    // ---- cracks: a short dark mark across each broken bond's current contact point -------------------
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+    for (const auto& e : world.broken_bonds) {
+        if (e.i < 0 || e.i >= n || e.j < 0 || e.j >= n) continue;
+        const Vec<D> d = p.position[e.j] - p.position[e.i];
+        const double dist = norm(d);
+        const double ri = p.radius[e.i], rj = p.radius[e.j];
+        const Vec<D> point = dist > 0 ? p.position[e.i] + (ri - 0.5 * (ri + rj - dist)) * (d / dist) : p.position[e.i];
+        const auto c = px(point);
+        double nx = d[ha], ny = -d[va];  // the bond direction on screen
+        const double len = std::hypot(nx, ny);
+        const double half = std::max(0.55 * std::min(ri, rj) * scale, 1.5);
+        cairo_new_path(cr);
+        if (len > 0.25 * dist && len > 0) {
+            nx /= len, ny /= len;
+            cairo_move_to(cr, c[0] - half * ny, c[1] + half * nx);
+            cairo_line_to(cr, c[0] + half * ny, c[1] - half * nx);
+        } else {
+            cairo_move_to(cr, c[0], c[1]);
+            cairo_close_path(cr);
+        }
+        const double width = std::clamp(0.22 * std::min(ri, rj) * scale, 1.2, 3.0);
+        if (colouring == Colouring::Speed) {  // a light halo: dark marks on dark colours stay visible
+            set_colour(cr, Rgb{1, 1, 1}, 0.85);
+            cairo_set_line_width(cr, width + 2.0);
+            cairo_stroke_preserve(cr);
+        }
+        set_colour(cr, kCrack, D == 2 ? 0.95 : 0.8);
+        cairo_set_line_width(cr, width);
+        cairo_stroke(cr);
+    }
+
+    // ---- walls and tools --------------------------------------------------------------------------------
+    const double wall_width = 3.0;
+    cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+    for (std::size_t wi = 0; wi < world.walls.size(); ++wi) {
+        const auto& wall = world.walls[wi];
+        const Index first = wall.first_primitive, count = wall.primitive_count;
+        // A closed 2D chain of segments (a tool profile) is a filled polygon.
+        bool closed_chain = D == 2 && count >= 3;
+        for (Index q = first; q < first + count && closed_chain; ++q)
+            closed_chain = world.primitives[q].kind == PrimitiveKind::Segment;
+        if (closed_chain) closed_chain = world.primitives[first].neighbour[0] == first + count - 1;
+        if (closed_chain) {
+            cairo_new_path(cr);
+            for (Index q = first; q < first + count; ++q) {
+                const auto a = px(world.primitives[q].vertex[0]);
+                q == first ? cairo_move_to(cr, a[0], a[1]) : cairo_line_to(cr, a[0], a[1]);
+            }
+            cairo_close_path(cr);
+            set_colour(cr, kWallFill);
+            cairo_fill_preserve(cr);
+            set_colour(cr, kWall);
+            cairo_set_line_width(cr, wall_width);
+            cairo_stroke(cr);
+            continue;
+        }
+        // Triangles: their union as one solid shape (no inner edges), slightly transparent.
+        bool any_triangle = false;
+        for (Index q = first; q < first + count; ++q) any_triangle |= world.primitives[q].kind == PrimitiveKind::Triangle;
+        if (any_triangle) {
+            cairo_push_group(cr);
+            set_colour(cr, kWallFill);
+            cairo_set_line_width(cr, 2.0);
+            for (Index q = first; q < first + count; ++q) {
+                const auto& pr = world.primitives[q];
+                if (pr.kind != PrimitiveKind::Triangle) continue;
+                cairo_new_path(cr);
+                for (int k = 0; k < 3; ++k) {
+                    const auto a = px(pr.vertex[k]);
+                    k == 0 ? cairo_move_to(cr, a[0], a[1]) : cairo_line_to(cr, a[0], a[1]);
+                }
+                cairo_close_path(cr);
+                cairo_fill_preserve(cr);
+                cairo_stroke(cr);
+            }
+            cairo_pop_group_to_source(cr);
+            cairo_paint_with_alpha(cr, 0.88);
+        }
+        for (Index q = first; q < first + count; ++q) {
+            const auto& pr = world.primitives[q];
+            if (pr.kind == PrimitiveKind::Segment) {
+                const auto a = px(pr.vertex[0]), b = px(pr.vertex[1]);
+                cairo_new_path(cr);
+                cairo_move_to(cr, a[0], a[1]);
+                cairo_line_to(cr, b[0], b[1]);
+                set_colour(cr, kWall);
+                cairo_set_line_width(cr, wall_width);
+                cairo_stroke(cr);
+            } else if (pr.kind == PrimitiveKind::Plane) {
+                // The plane's trace in the view (3D: at the particles' mid depth); skipped when it faces
+                // the viewer. Hatched on its back side.
+                const double nh = pr.normal[ha], nv = pr.normal[va];
+                const double nlen = std::hypot(nh, nv);
+                if (nlen < 0.2 * norm(pr.normal)) continue;
+                // A point of the trace: the plane point moved along the normal to the view's mid depth.
+                double ph = pr.vertex[0][ha], pv = pr.vertex[0][va];
+                if constexpr (D == 3) {
+                    const double depth_normal = nearness<D>(pr.normal, ha, va);
+                    double mid = 0;
+                    for (Index i = 0; i < n; ++i) mid += nearness<D>(p.position[i], ha, va) / n;
+                    const double shift = (mid - nearness<D>(pr.vertex[0], ha, va)) * depth_normal / (nlen * nlen);
+                    ph -= shift * nh, pv -= shift * nv;
+                }
+                const auto c = frame.pixel(ph, pv);
+                const double sx = nh / nlen, sy = -nv / nlen;  // normal on screen
+                double ax, ay, bx, by;
+                if (!clip_line(c[0], c[1], -sy, sx, left, top_band, left + plot_w, top_band + plot_h, ax, ay, bx, by))
+                    continue;
+                const double length = std::hypot(bx - ax, by - ay);
+                set_colour(cr, kWall, 0.55);
+                cairo_set_line_width(cr, 1.2);
+                for (double s = 6; s < length; s += 11) {
+                    const double qx = ax + (bx - ax) * s / length, qy = ay + (by - ay) * s / length;
+                    cairo_new_path(cr);
+                    cairo_move_to(cr, qx, qy);
+                    cairo_line_to(cr, qx - 8 * sx - 6 * sy, qy - 8 * sy + 6 * sx);
+                    cairo_stroke(cr);
+                }
+                cairo_new_path(cr);
+                cairo_move_to(cr, ax, ay);
+                cairo_line_to(cr, bx, by);
+                set_colour(cr, kWall);
+                cairo_set_line_width(cr, wall_width);
+                cairo_stroke(cr);
+            }
+        }
+    }
+    cairo_restore(cr);
+
+    // ---- title band -------------------------------------------------------------------------------------
+    text(cr, pad, 36, title, 21, kInk, 0, Weight::Bold);
+    const std::string info =
+        fmt::format("t = {:.4g} ms   {} particles   {} broken bond{}", world.time() * 1e3, n, world.broken_bonds.size(),
+                    world.broken_bonds.size() == 1 ? "" : "s");
+    text(cr, frame.width - pad, 36, info, 13, kMutedInk, 1);
+    cairo_set_line_width(cr, 1.0);
+    set_colour(cr, Rgb{0.85, 0.86, 0.88});
+    cairo_move_to(cr, pad, top_band - 10.5);
+    cairo_line_to(cr, frame.width - pad, top_band - 10.5);
+    cairo_stroke(cr);
+
+    // ---- bottom band: scale bar (left), legend or colour bar (right) -----------------------------------
+    const double base_y = top_band + plot_h + 40;
+    {
+        const double bar = round_length(0.2 * view_w);
+        const double bar_px = bar * scale;
+        const double x0 = pad;
+        set_colour(cr, kInk);
+        cairo_rectangle(cr, x0, base_y - 8, bar_px, 6);
+        cairo_fill(cr);
+        cairo_set_line_width(cr, 1.5);
+        for (double x : {x0, x0 + bar_px}) {
+            cairo_move_to(cr, x, base_y - 13);
+            cairo_line_to(cr, x, base_y + 3);
+        }
+        cairo_stroke(cr);
+        text(cr, x0 + bar_px + 10, base_y, length_label(bar), 14, kInk);
+    }
+    if (colouring == Colouring::Speed) {
+        const double bar_w = 220, bar_h = 12;
+        const double x1 = frame.width - pad - text_width(cr, fmt::format("{:.3g} m/s", max_speed), 12) - 8;
+        const double x0 = x1 - bar_w;
+        cairo_pattern_t* g = cairo_pattern_create_linear(x0, 0, x1, 0);
+        for (int k = 0; k <= 10; ++k) {
+            const Rgb c = viridis(k / 10.0);
+            cairo_pattern_add_color_stop_rgb(g, k / 10.0, c.r, c.g, c.b);
+        }
+        cairo_rectangle(cr, x0, base_y - 12, bar_w, bar_h);
+        cairo_set_source(cr, g);
+        cairo_fill(cr);
+        cairo_pattern_destroy(g);
+        text(cr, x1 + 8, base_y - 1.5, fmt::format("{:.3g} m/s", max_speed), 12, kInk);
+        text(cr, x0 - 8, base_y - 1.5, "speed  0", 12, kInk, 1);
+        // The remaining legend entries (cracks, walls) go left of the colour bar.
+        double x = x0 - 8 - text_width(cr, "speed  0", 12) - 24;
+        for (auto it = legend.rbegin(); it != legend.rend(); ++it) {
+            const double w = text_width(cr, it->label, 13);
+            x -= w + 26;
+            const double sx = x + 8, sy = base_y - 5;
+            if (it->kind == LegendEntry::Kind::Crack) {
+                set_colour(cr, kCrack);
+                cairo_set_line_width(cr, 2.2);
+                cairo_move_to(cr, sx - 3, sy + 6);
+                cairo_line_to(cr, sx + 3, sy - 6);
+                cairo_stroke(cr);
+            } else {
+                set_colour(cr, kWall);
+                cairo_rectangle(cr, sx - 7, sy - 2, 14, 4);
+                cairo_fill(cr);
+            }
+            text(cr, x + 20, base_y, it->label, 13, kInk);
+            x -= 14;
+        }
+    } else {
+        // Legend entries laid out right to left, ending at the right margin.
+        double x = frame.width - pad;
+        for (auto it = legend.rbegin(); it != legend.rend(); ++it) {
+            const double w = text_width(cr, it->label, 13);
+            x -= w + 22;
+            const double sx = x + 7, sy = base_y - 5;
+            switch (it->kind) {
+                case LegendEntry::Kind::Disc:
+                    cairo_new_path(cr);
+                    cairo_arc(cr, sx, sy, 6.5, 0, 2 * std::numbers::pi);
+                    set_colour(cr, it->colour);
+                    cairo_fill_preserve(cr);
+                    set_colour(cr, scaled(it->colour, 0.72));
+                    cairo_set_line_width(cr, 0.8);
+                    cairo_stroke(cr);
+                    break;
+                case LegendEntry::Kind::Crack:
+                    set_colour(cr, kCrack);
+                    cairo_set_line_width(cr, 2.2);
+                    cairo_move_to(cr, sx - 3, sy + 6);
+                    cairo_line_to(cr, sx + 3, sy - 6);
+                    cairo_stroke(cr);
+                    break;
+                case LegendEntry::Kind::Wall:
+                    set_colour(cr, kWall);
+                    cairo_rectangle(cr, sx - 7, sy - 2, 14, 4);
+                    cairo_fill(cr);
+                    break;
+            }
+            text(cr, x + 19, base_y, it->label, 13, kInk);
+            x -= 16;
+        }
+    }
+    canvas.save(path);
+    return frame;
+}
+
+// ---- the curve plot ------------------------------------------------------------------------------------
+
+std::vector<double> nice_ticks(double lo, double hi, int target) {
+    std::vector<double> ticks;
+    if (!std::isfinite(lo) || !std::isfinite(hi)) return ticks;
+    if (hi < lo) std::swap(lo, hi);
+    if (hi == lo) return {lo};
+    target = std::max(target, 2);
+    const double raw = (hi - lo) / (target - 1);
+    const double step = round_length(raw);
+    const double first = std::ceil(lo / step - 1e-9), last = std::floor(hi / step + 1e-9);
+    for (double k = first; k <= last; k += 1) {
+        double t = k * step;
+        if (std::abs(t) < 1e-12 * step) t = 0;
+        ticks.push_back(t);
+    }
+    return ticks;
+}
+
+namespace {
+
+std::string tick_label(double t, double step) {
+    const double magnitude = std::max(std::abs(t), step);
+    if (magnitude >= 1e7 || step < 1e-6) return fmt::format("{:g}", t);
+    const int decimals = std::max(0, int(-std::floor(std::log10(step) + 1e-9)));
+    return fmt::format("{:.{}f}", t, decimals);
+}
+
+}  // namespace
+
+void write_curve_plot(const std::string& path, const std::vector<CurveSeries>& series, const std::string& x_label,
+                      const std::string& y_label, const std::string& title,
+                      const std::vector<ReferenceLine>& reference_lines) {
+    const int width = 900, height = 600;
+    const double left = 92, right = 28, top = 58, bottom = 66;
+    const double pw = width - left - right, ph = height - top - bottom;
+
+    // ---- ranges -----------------------------------------------------------------------------------------
+    double x0 = std::numeric_limits<double>::max(), x1 = std::numeric_limits<double>::lowest();
+    double y0 = x0, y1 = x1;
+    for (const auto& s : series)
+        for (std::size_t k = 0; k < std::min(s.x.size(), s.y.size()); ++k) {
+            if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) continue;
+            x0 = std::min(x0, s.x[k]), x1 = std::max(x1, s.x[k]);
+            y0 = std::min(y0, s.y[k]), y1 = std::max(y1, s.y[k]);
+        }
+    for (const auto& r : reference_lines)
+        if (std::isfinite(r.value)) y0 = std::min(y0, r.value), y1 = std::max(y1, r.value);
+    if (x0 > x1) x0 = 0, x1 = 1;
+    if (y0 > y1) y0 = 0, y1 = 1;
+    if (x1 == x0) x0 -= std::max(0.5, 0.1 * std::abs(x0)), x1 += std::max(0.5, 0.1 * std::abs(x1));
+    if (y1 == y0) y0 -= std::max(0.5, 0.1 * std::abs(y0)), y1 += std::max(0.5, 0.1 * std::abs(y1));
+    {
+        const double m = 0.06 * (y1 - y0);
+        y0 -= m, y1 += m;
+    }
+    auto X = [&](double x) { return left + (x - x0) / (x1 - x0) * pw; };
+    auto Y = [&](double y) { return top + (y1 - y) / (y1 - y0) * ph; };
+
+    Canvas canvas(width, height);
+    cairo_t* cr = canvas.cr();
+
+    // ---- grid, ticks, labels ------------------------------------------------------------------------------
+    const auto xt = nice_ticks(x0, x1, 8), yt = nice_ticks(y0, y1, 7);
+    const double xstep = xt.size() > 1 ? xt[1] - xt[0] : 1, ystep = yt.size() > 1 ? yt[1] - yt[0] : 1;
+    cairo_set_line_width(cr, 1.0);
+    set_colour(cr, Rgb{0.91, 0.92, 0.93});
+    for (double t : xt) {
+        const double x = std::round(X(t)) + 0.5;
+        cairo_move_to(cr, x, top), cairo_line_to(cr, x, top + ph);
+    }
+    for (double t : yt) {
+        const double y = std::round(Y(t)) + 0.5;
+        cairo_move_to(cr, left, y), cairo_line_to(cr, left + pw, y);
+    }
+    cairo_stroke(cr);
+    if (y0 < 0 && y1 > 0) {  // the zero line, a little stronger
+        set_colour(cr, Rgb{0.70, 0.71, 0.73});
+        const double y = std::round(Y(0)) + 0.5;
+        cairo_move_to(cr, left, y), cairo_line_to(cr, left + pw, y);
+        cairo_stroke(cr);
+    }
+    set_colour(cr, kInk);
+    for (double t : xt) {
+        const double x = std::round(X(t)) + 0.5;
+        cairo_move_to(cr, x, top + ph), cairo_line_to(cr, x, top + ph + 5);
+    }
+    for (double t : yt) {
+        const double y = std::round(Y(t)) + 0.5;
+        cairo_move_to(cr, left - 5, y), cairo_line_to(cr, left, y);
+    }
+    cairo_stroke(cr);
+    for (double t : xt) text(cr, X(t), top + ph + 21, tick_label(t, xstep), 12.5, kInk, 0.5);
+    for (double t : yt) text(cr, left - 9, Y(t) + 4.5, tick_label(t, ystep), 12.5, kInk, 1);
+    text(cr, left + 0.5 * pw, height - 18, x_label, 14.5, kInk, 0.5);
+    cairo_save(cr);
+    cairo_translate(cr, 24, top + 0.5 * ph);
+    cairo_rotate(cr, -std::numbers::pi / 2);
+    text(cr, 0, 0, y_label, 14.5, kInk, 0.5);
+    cairo_restore(cr);
+    text(cr, left + 0.5 * pw, 34, title, 19, kInk, 0.5, Weight::Bold);
+
+    // ---- the curves and the reference lines, clipped to the plot area ---------------------------------
+    cairo_save(cr);
+    cairo_rectangle(cr, left, top, pw, ph);
+    cairo_clip(cr);
+    cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+    const int ns = int(series.size());
+    auto series_colour = [&](int k) { return kPalette[k % kPaletteSize]; };
+    for (std::size_t r = 0; r < reference_lines.size(); ++r) {
+        if (!std::isfinite(reference_lines[r].value)) continue;
+        const double dash[] = {9.0, 5.0};
+        cairo_set_dash(cr, dash, 2, 0);
+        cairo_set_line_width(cr, 1.8);
+        set_colour(cr, series_colour(ns + int(r)));
+        cairo_move_to(cr, left, Y(reference_lines[r].value));
+        cairo_line_to(cr, left + pw, Y(reference_lines[r].value));
+        cairo_stroke(cr);
+        cairo_set_dash(cr, nullptr, 0, 0);
+    }
+    for (int k = 0; k < ns; ++k) {
+        const auto& s = series[std::size_t(k)];
+        bool pen = false;
+        cairo_new_path(cr);
+        for (std::size_t q = 0; q < std::min(s.x.size(), s.y.size()); ++q) {
+            if (!std::isfinite(s.x[q]) || !std::isfinite(s.y[q])) {
+                pen = false;
+                continue;
+            }
+            pen ? cairo_line_to(cr, X(s.x[q]), Y(s.y[q])) : cairo_move_to(cr, X(s.x[q]), Y(s.y[q]));
+            pen = true;
+        }
+        set_colour(cr, series_colour(k));
+        cairo_set_line_width(cr, 2.0);
+        cairo_stroke(cr);
+    }
+    cairo_restore(cr);
+
+    // ---- frame -------------------------------------------------------------------------------------------
+    set_colour(cr, kInk);
+    cairo_set_line_width(cr, 1.0);
+    cairo_rectangle(cr, std::round(left) + 0.5, std::round(top) + 0.5, std::round(pw), std::round(ph));
+    cairo_stroke(cr);
+
+    // ---- legend, in the corner that hides the fewest data points ----------------------------------------
+    struct Entry {
+        std::string name;
+        Rgb colour;
+        bool dashed;
+    };
+    std::vector<Entry> entries;
+    for (int k = 0; k < ns; ++k)
+        if (!series[std::size_t(k)].name.empty()) entries.push_back({series[std::size_t(k)].name, series_colour(k), false});
+    for (std::size_t r = 0; r < reference_lines.size(); ++r)
+        if (!reference_lines[r].name.empty()) entries.push_back({reference_lines[r].name, series_colour(ns + int(r)), true});
+    if (!entries.empty()) {
+        const double row = 21, font = 13;
+        double tw = 0;
+        for (const auto& e : entries) tw = std::max(tw, text_width(cr, e.name, font));
+        const double bw = tw + 54, bh = row * double(entries.size()) + 12, m = 12;
+        const double cx[2] = {left + pw - m - bw, left + m}, cy[2] = {top + m, top + ph - m - bh};
+        int best = 0;
+        long fewest = std::numeric_limits<long>::max();
+        for (int corner = 0; corner < 4; ++corner) {
+            const double bx = cx[corner % 2], by = cy[corner / 2];
+            long hidden = 0;
+            for (const auto& s : series)
+                for (std::size_t q = 0; q < std::min(s.x.size(), s.y.size()); ++q) {
+                    const double x = X(s.x[q]), y = Y(s.y[q]);
+                    hidden += x >= bx && x <= bx + bw && y >= by && y <= by + bh;
+                }
+            for (const auto& r : reference_lines) {
+                const double y = Y(r.value);
+                hidden += (y >= by && y <= by + bh) ? 20 : 0;
+            }
+            if (hidden < fewest) fewest = hidden, best = corner;
+        }
+        const double bx = cx[best % 2], by = cy[best / 2];
+        cairo_rectangle(cr, std::round(bx) + 0.5, std::round(by) + 0.5, std::round(bw), std::round(bh));
+        set_colour(cr, kBackground, 0.92);
+        cairo_fill_preserve(cr);
+        set_colour(cr, Rgb{0.78, 0.79, 0.81});
+        cairo_set_line_width(cr, 1.0);
+        cairo_stroke(cr);
+        for (std::size_t e = 0; e < entries.size(); ++e) {
+            const double y = by + 6 + row * (double(e) + 0.5);
+            if (entries[e].dashed) {
+                const double dash[] = {7.0, 4.0};
+                cairo_set_dash(cr, dash, 2, 0);
+            }
+            set_colour(cr, entries[e].colour);
+            cairo_set_line_width(cr, entries[e].dashed ? 1.8 : 2.4);
+            cairo_move_to(cr, bx + 10, y);
+            cairo_line_to(cr, bx + 40, y);
+            cairo_stroke(cr);
+            cairo_set_dash(cr, nullptr, 0, 0);
+            text(cr, bx + 48, y + 4.5, entries[e].name, font, kInk);
+        }
+    }
+    canvas.save(path);
+}
+
+template SnapshotFrame write_particle_snapshot<2>(const std::string&, const World<2>&, Colouring, const std::string&,
+                                                  const SnapshotOptions&);
+template SnapshotFrame write_particle_snapshot<3>(const std::string&, const World<3>&, Colouring, const std::string&,
+                                                  const SnapshotOptions&);
+
+}  // namespace rockdem
