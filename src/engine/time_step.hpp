@@ -3,7 +3,8 @@
 // is the collective spin of the particles, not a normal pair vibration), each particle's mass and moment
 // of inertia are shared equally among its Z contacts (the element eigenvalue bound): then no frequency of
 // the assembly exceeds the largest pair frequency
-//   w_n^2 = k_n (Z_i/m_i + Z_j/m_j),   w_t^2 = k_t (Z_i/m_i + Z_j/m_j + Z_i r_i^2/I_i + Z_j r_j^2/I_j).
+//   w_n^2 = k_n (Z_i/m_i + Z_j/m_j),   w_t^2 = k_t (Z_i/m_i + Z_j/m_j + Z_i r_i^2/I_i + Z_j r_j^2/I_j),
+// with r the lever arm to the contact point (r + gap/2 for a bond made across a gap).
 // A wall or an immovable particle contributes no terms (infinite mass).
 #pragma once
 

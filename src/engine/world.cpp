@@ -278,8 +278,20 @@ real World<D>::critical_time_step() const {
     real w2 = 0;
     for (std::size_t k = 0; k < contacts.size(); ++k) {
         const ContactParams& p = interactions.by_pair_index(contacts.pair[k]);
-        w2 = std::max(w2, pair_frequency_squared(p.normal_stiffness, p.shear_stiffness, side[contacts.i[k]],
-                                                 side[contacts.j[k]]));
+        const Index i = contacts.i[k], j = contacts.j[k];
+        PairSide a = side[i], b = side[j];
+        if (contacts.bonded(k)) {
+            // A bond across a gap has its contact point mid-gap, so its lever arms are r + gap/2, not r: the
+            // tangential-rotational frequency grows with the arm squared.
+            const real half_gap =
+                0.5 * (norm(particles.position[j] - particles.position[i]) - particles.radius[i] - particles.radius[j]);
+            if (half_gap > 0) {
+                const real si = 1 + half_gap / particles.radius[i], sj = 1 + half_gap / particles.radius[j];
+                a.contacts_per_inertia *= si * si;
+                b.contacts_per_inertia *= sj * sj;
+            }
+        }
+        w2 = std::max(w2, pair_frequency_squared(p.normal_stiffness, p.shear_stiffness, a, b));
     }
     for (std::size_t k = 0; k < wall_contacts.size(); ++k) {
         const ContactParams& p = interactions.by_pair_index(wall_contacts.pair[k]);
