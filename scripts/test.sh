@@ -7,6 +7,9 @@ bash scripts/install_deps.sh
 jobs=$(nproc)
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DROCKDEM_WARNINGS_AS_ERRORS=ON
 cmake --build build -j "$jobs"
+# One OpenMP thread per test process: ctest runs tests side by side on the 2 cores (the determinism test
+# sets its own thread counts).
+export OMP_NUM_THREADS=1
 ctest --test-dir build --output-on-failure -j "$jobs"
 cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DROCKDEM_SANITIZE=ON -DROCKDEM_OPENMP=OFF
 cmake --build build-sanitize -j "$jobs"
