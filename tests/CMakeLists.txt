@@ -11,17 +11,39 @@ add_executable(rockdem_tests
   engine/test_lattice_elasticity.cpp  # A1, A3
   engine/test_conservation.cpp        # P12, P13
   engine/test_damping.cpp             # P14, P15
+  engine/test_determinism.cpp         # bitwise identical for any thread count
   contact/test_bond_breakage.cpp      # P8, P9
   neighbour/test_cell_grid.cpp        # P16
   geometry/test_wall.cpp
   io/test_scenario_file.cpp
   analysis/test_analytical.cpp
   analysis/test_fragments.cpp
+  io/test_vtk_writer.cpp
+  io/test_picture.cpp
+  scenario/test_lab_test.cpp
+  scenario/test_quasi_static.cpp      # A11
 )
 target_link_libraries(rockdem_tests PRIVATE rockdem::core GTest::gtest_main)
 target_include_directories(rockdem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 rockdem_set_warnings(rockdem_tests)
 gtest_discover_tests(rockdem_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# ParaView output read back with VTK's own reader: VtkWriter.SampleForReadback writes a sample series,
+# io/vtk_readback.py checks it. VTK's Python module is Debian's python3-vtk9, for /usr/bin/python3 (found
+# first). A missing module or interpreter fails the test; it is never skipped.
+find_program(ROCKDEM_VTK_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(ROCKDEM_VTK_PYTHON NAMES python3)
+set(vtk_sample_dir ${CMAKE_CURRENT_BINARY_DIR}/vtk_readback)
+add_test(NAME vtk_readback_files COMMAND ${CMAKE_COMMAND} -E env ROCKDEM_VTK_OUT=${vtk_sample_dir}
+         $<TARGET_FILE:rockdem_tests> --gtest_filter=VtkWriter.SampleForReadback)
+if(ROCKDEM_VTK_PYTHON)
+  add_test(NAME vtk_readback COMMAND ${ROCKDEM_VTK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/io/vtk_readback.py ${vtk_sample_dir})
+else()
+  message(WARNING "python3 not found: the vtk_readback test will fail")
+  add_test(NAME vtk_readback COMMAND ${CMAKE_COMMAND} -E false)
+endif()
+set_tests_properties(vtk_readback_files PROPERTIES FIXTURES_SETUP vtk_sample LABELS io)
+set_tests_properties(vtk_readback PROPERTIES FIXTURES_REQUIRED vtk_sample LABELS io)
 
 # Command-line tests (bad input files, examples): tests/cli/cli_tests.cmake.
 include(cli/cli_tests.cmake OPTIONAL)

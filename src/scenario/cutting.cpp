@@ -140,16 +140,19 @@ void CuttingTest<D>::setup(World<D>& world) {
         if constexpr (D == 2) outline_.push_back(q);
         else outline_.push_back(lift<D>(q, 0.5 * (lo_y + hi_y)));
     }
-    // The tool must start clear of the rock.
+    // The tool must start clear of the rock: no particle may overlap the (convex, counter-clockwise) profile.
     for (Index i = 0; i < p.size(); ++i) {
         const Vec2 x{{p.position[i][0], p.position[i][up]}};
         bool inside = true;
+        real distance = std::numeric_limits<real>::max();
         for (std::size_t k = 0; k < profile.size(); ++k) {
             const Vec2 a = profile[k], b = profile[(k + 1) % profile.size()];
-            if (cross(b - a, x - a) < -p.radius[i]) inside = false;  // outside this edge by more than r
+            inside = inside && cross(b - a, x - a) > 0;
+            distance = std::min(distance, norm(closest_point_on_segment<2>(x, a, b).point - x));
         }
-        if (inside && spec_.start_gap > 0)
-            throw InputError("", "scenario.start_gap", fmt::format("the tool starts inside the rock (particle {})", i));
+        if (inside || distance < p.radius[i])
+            throw InputError("", "scenario.start_gap",
+                             fmt::format("the tool starts inside the rock (it overlaps particle {}); give a larger start_gap", i));
     }
     if constexpr (D == 2) {
         tool_ = world.add_polyline("tool", profile, true, tool_material);

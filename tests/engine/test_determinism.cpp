@@ -1,0 +1,74 @@
+// Determinism: the same input gives the same bits whatever the thread count (forces are written per contact
+// slot and summed per particle in a fixed order; no atomics, no order-dependent reductions).
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "core/threads.hpp"
+#include "scenario/cutting.hpp"
+#include "specimen/packing.hpp"
+#include "support/world_builder.hpp"
+
+using namespace rockdem;
+
+namespace {
+
+template <typename T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+/// A bonded packing of ~2,000 discs cut by a tool: contacts form, bonds break, the contact list is rebuilt.
+struct CutRun {
+    World<2> world;
+    std::unique_ptr<CuttingTest<2>> cut;
+};
+
+CutRun cutting_run(int threads, long steps) {
+    set_thread_count(threads);
+    CutRun r;
+    r.world = test::small_world<2>({2650.0, 2e10, 2e10, 0.839, 1e5, 1e6, 0.2});
+    PackingSpec<2> s;
+    s.size = Vec2{{0.05, 0.05}};
+    s.radius_min = 0.0006;
+    s.radius_max = 0.0009;
+    s.count = 1100;
+    s.seed = 7;
+    const Packing<2> pk = generate_packing(s);
+    for (std::size_t k = 0; k < pk.radius.size(); ++k) test::add_ball<2>(r.world, pk.position[k], pk.radius[k]);
+    r.world.bond_touching_pairs(1e-5);
+    CuttingSpec c;
+    c.depth = 0.015;
+    c.speed = 20.0;        // fast, so that the tool breaks bonds within the test
+    c.start_gap = 1e-5;    // m: the tool starts at the rock face
+    r.cut = std::make_unique<CuttingTest<2>>(c);
+    r.cut->setup(r.world);
+    r.world.prepare();
+    for (long k = 0; k < steps; ++k) {
+        r.cut->before_step(r.world);
+        r.world.step();
+        r.cut->after_step(r.world);
+    }
+    return r;
+}
+
+}  // namespace
+
+TEST(Determinism, OneAndTwoThreadsGiveIdenticalBits) {
+    const int before = thread_count();
+    const long steps = 600;
+    CutRun one = cutting_run(1, steps);
+    CutRun two = cutting_run(2, steps);
+    set_thread_count(before);
+    ASSERT_GT(one.world.broken_bond_count(), 0) << "the test must exercise bond breakage";
+    ASSERT_GT(one.world.neighbour_rebuilds(), 1) << "the test must exercise neighbour rebuilds";
+    EXPECT_EQ(one.world.broken_bond_count(), two.world.broken_bond_count());
+    EXPECT_TRUE(same_bits(one.world.particles.position, two.world.particles.position));
+    EXPECT_TRUE(same_bits(one.world.particles.velocity, two.world.particles.velocity));
+    EXPECT_TRUE(same_bits(one.world.particles.angular_velocity, two.world.particles.angular_velocity));
+    EXPECT_TRUE(same_bits(one.world.contacts.force, two.world.contacts.force));
+    EXPECT_TRUE(same_bits(one.world.contacts.shear_displacement, two.world.contacts.shear_displacement));
+    EXPECT_EQ(std::memcmp(&one.world.walls[0].force, &two.world.walls[0].force, sizeof(Vec2)), 0);
+    const real e1 = one.world.kinetic_energy(), e2 = two.world.kinetic_energy();
+    EXPECT_EQ(std::memcmp(&e1, &e2, sizeof(real)), 0);
+}
