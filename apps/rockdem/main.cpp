@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <fstream>
+#include <sstream>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
@@ -19,6 +20,7 @@
 #include "io/scenario_file.hpp"
 #include "scenario/builtin.hpp"
 #include "scenario/run.hpp"
+#include "scenario/sweep.hpp"
 
 namespace {
 std::atomic<bool> g_stop{false};
@@ -73,6 +75,16 @@ int main(int argc, char** argv) {
     int threads = 0;
     run->add_option("--threads", threads, "OpenMP threads (default: all cores; results are identical for any count)")
         ->check(CLI::Range(1, 1024));
+
+    auto* sweep = app.add_subcommand("sweep", "Run a scenario over lists of values (e.g. rake angles and depths of cut) and tabulate the results");
+    std::string sweep_scenario = "paper-cutting", sweep_out = "runs/sweep";
+    std::vector<std::string> sweep_vary, sweep_set;
+    bool sweep_quiet = false;
+    sweep->add_option("scenario", sweep_scenario, "Scenario file or built-in name (default paper-cutting)");
+    sweep->add_option("--vary", sweep_vary, "section.key=v1,v2,... (repeatable: the Cartesian product is run)")->required();
+    sweep->add_option("--set", sweep_set, "Override a key in every run: section.key=value");
+    sweep->add_option("--out", sweep_out, "Output folder (default runs/sweep): run_NNN/ per run, sweep.csv, sweep.json");
+    sweep->add_flag("--quiet", sweep_quiet, "No progress output");
 
     auto* list = app.add_subcommand("list", "List the built-in scenarios");
     auto* show = app.add_subcommand("show", "Print a built-in scenario as a scenario file");
@@ -161,6 +173,23 @@ int main(int argc, char** argv) {
             else
                 std::cout << fmt::format("{} cutting force: {:.6g} N ({:.4g} MN{})\n", out["model"].get<std::string>(), force,
                                          force / 1e6, width == 1.0 ? " per metre of tool width" : "");
+            return 0;
+        }
+        if (sweep->parsed()) {
+            std::string text, name = sweep_scenario;
+            if (const auto* b = rockdem::find_builtin_scenario(sweep_scenario); b && !std::ifstream(sweep_scenario)) {
+                text = b->text;
+            } else {
+                std::ifstream in(sweep_scenario);
+                if (!in) throw rockdem::InputError(sweep_scenario, "", "cannot open the scenario file");
+                std::stringstream ss;
+                ss << in.rdbuf();
+                text = ss.str();
+            }
+            std::vector<rockdem::SweepAxis> axes;
+            for (const auto& v : sweep_vary) axes.push_back(rockdem::parse_sweep_axis(v));
+            const auto table = rockdem::run_sweep(text, name, axes, sweep_set, sweep_out, sweep_quiet);
+            std::cout << fmt::format("{} runs; table in {}/sweep.csv\n", table.size(), sweep_out);
             return 0;
         }
         if (list->parsed()) {

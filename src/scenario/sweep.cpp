@@ -1,0 +1,96 @@
+#include "scenario/sweep.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "io/scenario_file.hpp"
+
+namespace rockdem {
+
+SweepAxis parse_sweep_axis(const std::string& text) {
+    const auto eq = text.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
+        throw InputError("--vary", text, "expected section.key=v1,v2,... (values in TOML syntax)");
+    SweepAxis a;
+    a.key = text.substr(0, eq);
+    std::string rest = text.substr(eq + 1);
+    std::size_t start = 0;
+    int depth = 0;
+    for (std::size_t k = 0; k <= rest.size(); ++k) {  // split on commas outside brackets
+        if (k < rest.size() && (rest[k] == '[' || rest[k] == '{')) ++depth;
+        if (k < rest.size() && (rest[k] == ']' || rest[k] == '}')) --depth;
+        if (k == rest.size() || (rest[k] == ',' && depth == 0)) {
+            const std::string v = rest.substr(start, k - start);
+            if (v.empty()) throw InputError("--vary", a.key, "empty value in the list");
+            a.values.push_back(v);
+            start = k + 1;
+        }
+    }
+    return a;
+}
+
+nlohmann::json run_sweep(const std::string& scenario_text, const std::string& file_name, const std::vector<SweepAxis>& axes,
+                         const std::vector<std::string>& overrides, const std::string& out_dir, bool quiet) {
+    if (axes.empty()) throw InputError("--vary", "", "a sweep needs at least one --vary KEY=v1,v2,...");
+    std::filesystem::create_directories(out_dir);
+    std::size_t total = 1;
+    for (const auto& a : axes) total *= a.values.size();
+    // Check every combination reads before running any (bad input fails fast, exit 2).
+    std::vector<std::vector<std::string>> combos;
+    for (std::size_t c = 0; c < total; ++c) {
+        std::vector<std::string> set = overrides;
+        std::size_t rest = c;
+        for (auto it = axes.rbegin(); it != axes.rend(); ++it) {
+            set.push_back(it->key + "=" + it->values[rest % it->values.size()]);
+            rest /= it->values.size();
+        }
+        combos.push_back(set);
+    }
+    nlohmann::json table = nlohmann::json::array();
+    std::vector<std::string> result_keys;
+    for (std::size_t c = 0; c < total; ++c) {
+        Scenario sc = read_scenario(scenario_text, file_name, combos[c]);
+        RunOptions opt;
+        opt.out_dir = fmt::format("{}/run_{:03d}", out_dir, c);
+        opt.quiet = true;
+        if (!quiet) {
+            std::string what;
+            for (std::size_t k = overrides.size(); k < combos[c].size(); ++k) what += " " + combos[c][k];
+            std::cerr << fmt::format("sweep run {}/{}:{}\n", c + 1, total, what);
+        }
+        nlohmann::json summary = run_scenario(sc, opt);
+        nlohmann::json row;
+        for (std::size_t k = overrides.size(); k < combos[c].size(); ++k) {
+            const std::string& s = combos[c][k];
+            row[s.substr(0, s.find('='))] = s.substr(s.find('=') + 1);
+        }
+        row["run"] = opt.out_dir;
+        row["status"] = summary["status"];
+        if (summary.contains("results"))
+            for (auto& [k, v] : summary["results"].items())
+                if (v.is_number()) {
+                    row[k] = v;
+                    if (c == 0) result_keys.push_back(k);
+                }
+        table.push_back(row);
+    }
+    std::ofstream csv(out_dir + "/sweep.csv");
+    for (const auto& a : axes) csv << a.key << ',';
+    csv << "status";
+    for (const auto& k : result_keys) csv << ',' << k;
+    csv << '\n';
+    for (const auto& row : table) {
+        for (const auto& a : axes) csv << row[a.key].get<std::string>() << ',';
+        csv << row["status"].get<std::string>();
+        for (const auto& k : result_keys) csv << ',' << (row.contains(k) ? fmt::format("{:.9g}", row[k].get<double>()) : "");
+        csv << '\n';
+    }
+    std::ofstream(out_dir + "/sweep.json") << table.dump(2) << '\n';
+    return table;
+}
+
+}  // namespace rockdem
