@@ -1,0 +1,182 @@
+#include "geometry/stl.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+
+namespace rockdem {
+
+Vec3 TriangleMesh::lower() const {
+    Vec3 lo{{std::numeric_limits<real>::max(), std::numeric_limits<real>::max(), std::numeric_limits<real>::max()}};
+    for (const auto& t : triangles)
+        for (const auto& v : t)
+            for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], v[k]);
+    return lo;
+}
+
+Vec3 TriangleMesh::upper() const {
+    Vec3 hi{{-std::numeric_limits<real>::max(), -std::numeric_limits<real>::max(), -std::numeric_limits<real>::max()}};
+    for (const auto& t : triangles)
+        for (const auto& v : t)
+            for (int k = 0; k < 3; ++k) hi[k] = std::max(hi[k], v[k]);
+    return hi;
+}
+
+namespace {
+
+void check_triangle(const std::string& path, std::size_t index, const std::array<Vec3, 3>& t) {
+    for (const auto& v : t)
+        for (int k = 0; k < 3; ++k)
+            if (!std::isfinite(v[k])) throw InputError(path, "", fmt::format("triangle {} has a non-finite coordinate", index));
+    if (!(norm(cross(t[1] - t[0], t[2] - t[0])) > 0))
+        throw InputError(path, "", fmt::format("triangle {} is degenerate (zero area)", index));
+}
+
+TriangleMesh read_binary(const std::string& path, const std::string& data, real scale) {
+    std::uint32_t count = 0;
+    std::memcpy(&count, data.data() + 80, 4);
+    TriangleMesh m;
+    m.triangles.reserve(count);
+    for (std::uint32_t t = 0; t < count; ++t) {
+        const char* rec = data.data() + 84 + 50 * std::size_t(t);
+        std::array<Vec3, 3> tri;
+        for (int v = 0; v < 3; ++v)
+            for (int k = 0; k < 3; ++k) {
+                float f;
+                std::memcpy(&f, rec + 12 + 12 * v + 4 * k, 4);
+                tri[std::size_t(v)][k] = real(f) * scale;
+            }
+        check_triangle(path, t, tri);
+        m.triangles.push_back(tri);
+    }
+    return m;
+}
+
+TriangleMesh read_ascii(const std::string& path, const std::string& data, real scale) {
+    std::istringstream in(data);
+    std::string word;
+    TriangleMesh m;
+    std::array<Vec3, 3> tri{};
+    int vertex = 0;
+    bool in_loop = false;
+    while (in >> word) {
+        if (word == "outer") {
+            in >> word;  // "loop"
+            in_loop = true;
+            vertex = 0;
+        } else if (word == "vertex") {
+            if (!in_loop || vertex >= 3) throw InputError(path, "", fmt::format("facet {}: 'vertex' outside a 3-vertex loop", m.triangles.size()));
+            for (int k = 0; k < 3; ++k) {
+                std::string num;
+                if (!(in >> num)) throw InputError(path, "", fmt::format("facet {}: the file ends inside a vertex", m.triangles.size()));
+                try {
+                    tri[std::size_t(vertex)][k] = std::stod(num) * scale;
+                } catch (const std::exception&) {
+                    throw InputError(path, "", fmt::format("facet {}: '{}' is not a number", m.triangles.size(), num));
+                }
+            }
+            ++vertex;
+        } else if (word == "endloop") {
+            if (vertex != 3) throw InputError(path, "", fmt::format("facet {} has {} vertices, not 3", m.triangles.size(), vertex));
+            check_triangle(path, m.triangles.size(), tri);
+            m.triangles.push_back(tri);
+            in_loop = false;
+        }
+    }
+    if (in_loop) throw InputError(path, "", "the file ends inside a facet (truncated)");
+    return m;
+}
+
+}  // namespace
+
+TriangleMesh read_stl(const std::string& path, real scale) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(path, "", "cannot open the STL file");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string data = ss.str();
+    TriangleMesh m;
+    bool binary = false;
+    if (data.size() >= 84) {
+        std::uint32_t count = 0;
+        std::memcpy(&count, data.data() + 80, 4);
+        binary = data.size() == 84 + 50 * std::size_t(count);
+    }
+    if (binary) {
+        m = read_binary(path, data, scale);
+    } else if (data.compare(0, 5, "solid") == 0) {
+        m = read_ascii(path, data, scale);
+    } else {
+        throw InputError(path, "", "neither ASCII STL (starts with 'solid') nor binary STL of a consistent size (truncated?)");
+    }
+    if (m.triangles.empty()) throw InputError(path, "", "the STL file holds no triangles");
+    return m;
+}
+
+void write_stl(const std::string& path, const TriangleMesh& mesh) {
+    std::ofstream out(path, std::ios::binary);
+    if (!out) throw RunError("cannot write " + path);
+    char header[80] = {};
+    std::snprintf(header, sizeof header, "rockdem tool mesh");
+    out.write(header, 80);
+    const std::uint32_t count = std::uint32_t(mesh.triangles.size());
+    out.write(reinterpret_cast<const char*>(&count), 4);
+    for (const auto& t : mesh.triangles) {
+        Vec3 n = cross(t[1] - t[0], t[2] - t[0]);
+        n = n / norm(n);
+        float f[12];
+        for (int k = 0; k < 3; ++k) f[k] = float(n[k]);
+        for (int v = 0; v < 3; ++v)
+            for (int k = 0; k < 3; ++k) f[3 + 3 * v + k] = float(t[std::size_t(v)][k]);
+        out.write(reinterpret_cast<const char*>(f), sizeof f);
+        const std::uint16_t attr = 0;
+        out.write(reinterpret_cast<const char*>(&attr), 2);
+    }
+}
+
+TriangleMesh conical_pick(real half_angle, real tip_radius, real length, int segments) {
+    if (!(half_angle > 0 && half_angle < 0.5 * std::numbers::pi) || !(length > 0) || !(tip_radius >= 0) || segments < 3)
+        throw InputError("", "tool", "a pick needs a tip half-angle in (0, 90) deg, a length > 0 and a tip radius >= 0");
+    // Axis along +z from the apex at the origin. The spherical tip (centre on the axis) meets the cone
+    // tangentially at polar angle (90 deg - half_angle) from the -z direction.
+    TriangleMesh m;
+    const real s = std::sin(half_angle), c = std::cos(half_angle);
+    const real centre_z = tip_radius / s;                       // sphere centre above the (virtual sharp) apex
+    const int rings = tip_radius > 0 ? 4 : 0;
+    std::vector<std::pair<real, real>> profile;                  // (radius, z) from the apex up
+    const real apex_z = centre_z - tip_radius;
+    profile.push_back({0.0, tip_radius > 0 ? apex_z : 0.0});
+    for (int k = 1; k <= rings; ++k) {
+        const real phi = (0.5 * std::numbers::pi - half_angle) * k / rings;  // polar angle from -z
+        profile.push_back({tip_radius * std::sin(phi), centre_z - tip_radius * std::cos(phi)});
+    }
+    const real top_radius = length * s / c;
+    profile.push_back({top_radius, length});
+    auto at = [&](std::size_t ring, int seg) {
+        const real ang = 2 * std::numbers::pi * seg / segments;
+        return Vec3{{profile[ring].first * std::cos(ang), profile[ring].first * std::sin(ang), profile[ring].second}};
+    };
+    for (std::size_t r = 0; r + 1 < profile.size(); ++r)
+        for (int k = 0; k < segments; ++k) {
+            const Vec3 a = at(r, k), b = at(r, k + 1), cc = at(r + 1, k + 1), d = at(r + 1, k);
+            if (r == 0) {
+                m.triangles.push_back({a, cc, d});  // the apex fan
+            } else {
+                m.triangles.push_back({a, b, cc});
+                m.triangles.push_back({a, cc, d});
+            }
+        }
+    const Vec3 top{{0, 0, length}};
+    for (int k = 0; k < segments; ++k) m.triangles.push_back({top, at(profile.size() - 1, k + 1), at(profile.size() - 1, k)});
+    return m;
+}
+
+}  // namespace rockdem
