@@ -1,1 +1,354 @@
-// placeholder: filled in by the verification work
+// Scenario files: read_scenario() on in-memory TOML. A valid minimal scenario loads (2D and 3D) with the
+// values it states; every kind of bad input throws InputError whose message names the file, the key and the
+// reason (and the line where the key is); --set overrides change values before reading.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "io/scenario_file.hpp"
+
+namespace rockdem {
+namespace {
+
+// Two discs that do not touch (2.002 mm apart), fixed step 2e-8 s, plus a floor far below them.
+const std::string kValid2D = R"(# a valid minimal 2D scenario
+[simulation]
+dimension = 2
+duration = 5e-6
+time_step = 2e-8
+output_interval = 5
+
+[[materials]]
+name = "rock"
+density = 2650.0
+translational_damping = 0.2
+
+[[interactions]]
+materials = ["rock", "rock"]
+normal_stiffness = 2e10
+shear_stiffness = 1e10
+friction_coefficient = 0.5
+bond_tensile_strength = 1e5
+bond_shear_strength = 1e6
+
+[[particles]]
+position = [-0.001001, 0.0]
+velocity = [1.0, 0.0]
+radius = 0.001
+material = "rock"
+
+[[particles]]
+position = [0.001001, 0.0]
+velocity = [-1.0, 0.0]
+radius = 0.001
+material = "rock"
+
+[[walls]]
+name = "floor"
+type = "plane"
+point = [0.0, -0.01]
+normal = [0.0, 1.0]
+material = "rock"
+)";
+
+const std::string kValid3D = R"([simulation]
+dimension = 3
+steps = 100
+gravity = [0.0, 0.0, -9.81]
+
+[[materials]]
+name = "rock"
+density = 2650.0
+
+[[interactions]]
+materials = ["rock", "rock"]
+normal_stiffness = 1e6
+
+[[particles]]
+position = [0.0, 0.0, 0.0]
+radius = 0.001
+material = "rock"
+
+[[particles]]
+position = [0.0021, 0.0, 0.0]
+radius = 0.001
+material = "rock"
+constraint = "fixed"
+)";
+
+/// kValid2D with the first occurrence of `from` replaced by `to` (which must exist).
+std::string edit(const std::string& text, const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << "test bug: '" << from << "' not in the scenario";
+    if (at == std::string::npos) return text;
+    std::string out = text;
+    out.replace(at, from.size(), to);
+    return out;
+}
+
+/// 1-based line of the first occurrence of `needle` in `text`.
+int line_of(const std::string& text, const std::string& needle) {
+    const auto at = text.find(needle);
+    return at == std::string::npos ? -1 : 1 + int(std::count(text.begin(), text.begin() + long(at), '\n'));
+}
+
+/// Reading `text` throws InputError for `key`; its message starts with the file name and holds the key and
+/// every one of `reason_parts`. Returns the message.
+std::string expect_input_error(const std::string& text, const std::string& key,
+                               const std::vector<std::string>& reason_parts,
+                               const std::vector<std::string>& overrides = {}, const std::string& file = "bad.toml") {
+    try {
+        read_scenario(text, file, overrides);
+    } catch (const InputError& e) {
+        const std::string what = e.what();
+        EXPECT_EQ(e.key(), key) << what;
+        if (file != "--set") {
+            EXPECT_EQ(what.rfind(file, 0), 0u) << "the message starts with the file: " << what;
+        }
+        EXPECT_NE(what.find(key + ": "), std::string::npos) << "the message names the key: " << what;
+        for (const auto& part : reason_parts) EXPECT_NE(what.find(part), std::string::npos) << "'" << part << "' in: " << what;
+        return what;
+    } catch (const std::exception& e) {
+        ADD_FAILURE() << "expected InputError, got: " << e.what();
+        return {};
+    }
+    ADD_FAILURE() << "expected InputError for " << key << ", but the scenario loaded";
+    return {};
+}
+
+// ---- valid scenarios ---------------------------------------------------------------------------------
+
+TEST(ScenarioFile, ValidMinimal2DLoadsWithItsValues) {
+    Scenario sc = read_scenario(kValid2D, "runs/two_discs.toml");
+    EXPECT_EQ(sc.dimension, 2);
+    EXPECT_EQ(sc.name, "two_discs");
+    EXPECT_EQ(sc.file, "runs/two_discs.toml");
+    EXPECT_EQ(sc.control.duration, 5e-6);
+    EXPECT_EQ(sc.control.steps, -1);
+    EXPECT_EQ(sc.control.output_interval, 5);
+    ASSERT_TRUE(std::holds_alternative<std::unique_ptr<World<2>>>(sc.world));
+    const World<2>& w = *std::get<std::unique_ptr<World<2>>>(sc.world);
+    EXPECT_FALSE(w.settings.auto_time_step);
+    EXPECT_EQ(w.time_step(), 2e-8);
+    ASSERT_EQ(w.particles.size(), 2);
+    EXPECT_EQ(w.particles.position[0][0], -0.001001);
+    EXPECT_EQ(w.particles.velocity[1][0], -1.0);
+    EXPECT_EQ(w.particles.radius[1], 0.001);
+    EXPECT_NEAR(w.particles.mass[0], 2650.0 * std::numbers::pi * 1e-6, 1e-15);  // per metre of thickness
+    ASSERT_EQ(w.materials.size(), 1u);
+    EXPECT_EQ(w.materials[0].translational_damping, 0.2);
+    EXPECT_EQ(w.materials[0].rotational_damping, 0.2);  // defaults to the translational value
+    const ContactParams& c = w.interactions.get(0, 0);
+    EXPECT_EQ(c.normal_stiffness, 2e10);
+    EXPECT_EQ(c.shear_stiffness, 1e10);
+    EXPECT_EQ(c.friction_coefficient, 0.5);
+    EXPECT_EQ(c.bond_tensile_strength, 1e5);
+    EXPECT_EQ(c.bond_shear_strength, 1e6);
+    ASSERT_EQ(w.walls.size(), 1u);
+    EXPECT_EQ(w.walls[0].name, "floor");
+    EXPECT_EQ(w.primitives[0].normal, (Vec2{{0.0, 1.0}}));
+    EXPECT_EQ(sc.bonds_installed, 0);
+}
+
+TEST(ScenarioFile, ValidMinimal3DLoadsWithItsValues) {
+    Scenario sc = read_scenario(kValid3D, "spheres.toml");
+    EXPECT_EQ(sc.dimension, 3);
+    EXPECT_EQ(sc.control.steps, 100);
+    ASSERT_TRUE(std::holds_alternative<std::unique_ptr<World<3>>>(sc.world));
+    const World<3>& w = *std::get<std::unique_ptr<World<3>>>(sc.world);
+    EXPECT_TRUE(w.settings.auto_time_step);
+    EXPECT_EQ(w.settings.gravity[2], -9.81);
+    ASSERT_EQ(w.particles.size(), 2);
+    EXPECT_NEAR(w.particles.mass[0], 2650.0 * 4.0 / 3.0 * std::numbers::pi * 1e-9, 1e-20);
+    EXPECT_EQ(w.particles.constraint[1], Constraint::Fixed);
+    EXPECT_EQ(w.interactions.get(0, 0).shear_stiffness, 1e6);  // defaults to k_n
+    // Automatic step: 0.8 x the estimate.
+    EXPECT_NEAR(w.time_step(), 0.8 * w.critical_time_step(), 1e-20);
+}
+
+TEST(ScenarioFile, BondingPairsAndGapTolerance) {
+    const std::string bonded = kValid2D + "\n[bonding]\npairs = [[0, 1]]\n";
+    Scenario sc = read_scenario(bonded, "bonded.toml");
+    EXPECT_EQ(sc.bonds_installed, 1);
+    EXPECT_EQ(std::get<std::unique_ptr<World<2>>>(sc.world)->intact_bond_count(), 1);
+    // The discs are 2 um apart: a 1 um tolerance bonds nothing, 3 um bonds them.
+    Scenario none = read_scenario(kValid2D + "\n[bonding]\ngap_tolerance = 1e-6\n", "b.toml");
+    EXPECT_EQ(none.bonds_installed, 0);
+    Scenario one = read_scenario(kValid2D + "\n[bonding]\ngap_tolerance = 3e-6\n", "b.toml");
+    EXPECT_EQ(one.bonds_installed, 1);
+    expect_input_error(kValid2D + "\n[bonding]\npairs = [[0, 2]]\n", "bonding.pairs", {"[0, 2]", "[0, 1]"});
+}
+
+// ---- bad input: each names file, key and reason ------------------------------------------------------
+
+TEST(ScenarioFile, NegativeRadius) {
+    const std::string text = edit(kValid2D, "velocity = [-1.0, 0.0]\nradius = 0.001", "velocity = [-1.0, 0.0]\nradius = -0.001");
+    const std::string what = expect_input_error(text, "particles[1].radius", {"-0.001 is outside (0, inf] m"});
+    // The line of the key is in the message: "bad.toml:LINE: particles[1].radius: ..."
+    const int line = line_of(text, "radius = -0.001");
+    EXPECT_EQ(what.rfind(fmt::format("bad.toml:{}: particles[1].radius: ", line), 0), 0u) << what;
+    expect_input_error(edit(kValid2D, "radius = 0.001", "radius = 0.0"), "particles[0].radius", {"0 is outside (0, inf] m"});
+}
+
+TEST(ScenarioFile, UnknownMaterial) {
+    expect_input_error(edit(kValid2D, "material = \"rock\"", "material = \"granite\""), "particles[0].material",
+                       {"unknown material 'granite'", "defined: 'rock'"});
+    expect_input_error(edit(kValid2D, "materials = [\"rock\", \"rock\"]", "materials = [\"rock\", \"steel\"]"),
+                       "interactions.materials", {"unknown material 'steel'"});
+    expect_input_error(edit(kValid2D, "normal = [0.0, 1.0]\nmaterial = \"rock\"", "normal = [0.0, 1.0]\nmaterial = \"tool\""),
+                       "walls[0].material", {"unknown material 'tool'"});
+}
+
+TEST(ScenarioFile, MissingKey) {
+    expect_input_error(edit(kValid2D, "radius = 0.001\n", ""), "particles[0].radius", {"missing", "(0, inf] m"});
+    expect_input_error(edit(kValid2D, "duration = 5e-6\n", ""), "simulation.duration", {"missing", "simulation.steps"});
+    expect_input_error(edit(kValid2D, "density = 2650.0\n", ""), "materials.density", {"missing"});
+    expect_input_error(edit(kValid2D, "position = [-0.001001, 0.0]\n", ""), "particles[0].position", {"missing"});
+    expect_input_error(edit(kValid2D, "dimension = 2\n", ""), "simulation.dimension", {"missing or not 2 or 3"});
+    expect_input_error(edit(kValid2D, "dimension = 2\n", "dimension = 4\n"), "simulation.dimension", {"not 2 or 3"});
+}
+
+TEST(ScenarioFile, UnknownKeySuggestsTheNearestKnownOne) {
+    // A misspelt optional key is reported as unknown, with the suggestion and the allowed keys.
+    expect_input_error(edit(kValid2D, "velocity = [1.0, 0.0]", "velocty = [1.0, 0.0]"), "particles[0].velocty",
+                       {"unknown key", "did you mean 'velocity'?", "allowed here:", "radius"});
+    expect_input_error(edit(kValid2D, "friction_coefficient", "friction_coeficient"), "interactions.friction_coeficient",
+                       {"unknown key", "did you mean 'friction_coefficient'?"});
+    expect_input_error(edit(kValid2D, "[simulation]\n", "[simulation]\ngravty = [0.0, -9.81]\n"), "simulation.gravty",
+                       {"did you mean 'gravity'?"});
+    // A misspelt required key ('raduis' for 'radius'): the missing key is reported with the typo named.
+    expect_input_error(edit(kValid2D, "radius = 0.001", "raduis = 0.001"), "particles[0].radius",
+                       {"missing", "unknown key 'raduis'", "did you mean 'radius'?"});
+    expect_input_error(edit(kValid2D, "duration = 5e-6", "duraton = 5e-6"), "simulation.duration",
+                       {"missing", "unknown key 'duraton'", "did you mean 'duration'?"});
+    // An unknown top-level table.
+    expect_input_error(kValid2D + "\n[bondng]\ngap_tolerance = 1e-6\n", "bondng", {"unknown key", "did you mean 'bonding'?"});
+}
+
+TEST(ScenarioFile, WrongType) {
+    expect_input_error(edit(kValid2D, "radius = 0.001", "radius = \"big\""), "particles[0].radius",
+                       {"must be a number in (0, inf] m"});
+    expect_input_error(edit(kValid2D, "duration = 5e-6", "steps = 1.5"), "simulation.steps", {"must be an integer"});
+    expect_input_error(edit(kValid2D, "position = [-0.001001, 0.0]", "position = [-0.001001, 0.0, 0.0]"),
+                       "particles[0].position", {"must be an array of 2 numbers (2D)"});
+    expect_input_error(edit(kValid2D, "time_step = 2e-8", "time_step = \"fast\""), "simulation.time_step",
+                       {"must be a number", "\"auto\""});
+    expect_input_error(edit(kValid2D, "name = \"floor\"", "name = \"floor\"\nvelocity = true"), "walls[0].velocity",
+                       {"must be an array of 2 numbers"});
+}
+
+TEST(ScenarioFile, ValueOutOfRange) {
+    expect_input_error(edit(kValid2D, "translational_damping = 0.2", "translational_damping = 1.5"),
+                       "materials.translational_damping", {"1.5 is outside [0, 1)"});
+    expect_input_error(edit(kValid2D, "density = 2650.0", "density = -5.0"), "materials.density",
+                       {"-5 is outside (0, inf] kg/m^3"});
+    expect_input_error(edit(kValid2D, "friction_coefficient = 0.5", "friction_coefficient = -0.1"),
+                       "interactions.friction_coefficient", {"-0.1 is outside [0, inf]"});
+    expect_input_error(edit(kValid2D, "output_interval = 5", "output_interval = 0"), "simulation.output_interval",
+                       {"0 is outside [1, "});
+    expect_input_error(edit(kValid2D, "type = \"plane\"", "type = \"sphere\""), "walls[0].type",
+                       {"\"sphere\" is not one of \"plane\", \"polyline\", \"polygon\""});
+}
+
+TEST(ScenarioFile, TwoWallsWithTheSameGeometryOverlap) {
+    const std::string wall2 = R"(
+[[walls]]
+name = "floor2"
+point = [0.0, -0.01]
+normal = [0.0, 1.0]
+material = "rock"
+)";
+    expect_input_error(kValid2D + wall2, "walls[1].name", {"wall 'floor2' overlaps wall 'floor'"});
+    // The same plane somewhere else is fine.
+    EXPECT_NO_THROW(read_scenario(kValid2D + edit(wall2, "point = [0.0, -0.01]", "point = [0.0, -0.02]"), "ok.toml"));
+}
+
+TEST(ScenarioFile, ParticleStartingInsideAWall) {
+    // The floor 0.3 mm below a centre, radius 1 mm.
+    expect_input_error(edit(kValid2D, "point = [0.0, -0.01]", "point = [0.0, -0.0003]"), "walls.floor",
+                       {"particle 0 starts inside the wall", "0.0003 m from it", "radius 0.001 m"});
+    // Behind the plane.
+    expect_input_error(edit(kValid2D, "point = [0.0, -0.01]", "point = [0.0, 0.005]"), "walls.floor",
+                       {"starts inside the wall"});
+    // Centre on a polygon's edge (x = -0.001001). (Only a centre on the outline is refused: a closed polygon
+    // may also be a container, so an enclosed centre is not an error.)
+    expect_input_error(edit(kValid2D, "type = \"plane\"\npoint = [0.0, -0.01]\nnormal = [0.0, 1.0]",
+                            "type = \"polygon\"\npoints = [[-0.001001, -0.002], [-0.001001, 0.002], [-0.004, 0.0]]"),
+                       "walls.floor", {"particle 0 starts inside the wall", "centre 0 m from it"});
+}
+
+TEST(ScenarioFile, FixedTimeStepAboveTheCriticalEstimate) {
+    // Two free discs with one candidate contact each: the estimate is 2 sqrt(m/(6 k)) (k_t = k_n here).
+    const std::string text = edit(edit(kValid2D, "time_step = 2e-8", "time_step = 1e-6"), "shear_stiffness = 1e10\n", "");
+    const real m = 2650.0 * std::numbers::pi * 1e-6;
+    const real estimate = 2 * std::sqrt(m / (6 * 2e10));
+    const std::string what = expect_input_error(text, "simulation.time_step",
+                                                {"1e-06 s is above the critical time step estimate",
+                                                 fmt::format("{:.4g} s", estimate), "\"auto\""});
+    EXPECT_NEAR(estimate, 5.268e-7, 1e-10);
+    // Allowed on request, with a warning.
+    Scenario sc = read_scenario(text + "", "x.toml", {"simulation.allow_unstable_time_step=true"});
+    const World<2>& w = *std::get<std::unique_ptr<World<2>>>(sc.world);
+    EXPECT_EQ(w.time_step(), 1e-6);
+    ASSERT_EQ(w.notices.size(), 1u);
+    EXPECT_NE(w.notices[0].find("allow_unstable_time_step"), std::string::npos);
+    // Just below the estimate is accepted.
+    EXPECT_NO_THROW(read_scenario(text, "x.toml", {fmt::format("simulation.time_step={:.6e}", 0.999 * estimate)}));
+}
+
+TEST(ScenarioFile, TomlSyntaxError) {
+    const std::string text = edit(kValid2D, "duration = 5e-6", "duration = = 5e-6");
+    try {
+        read_scenario(text, "broken.toml");
+        FAIL() << "no error";
+    } catch (const InputError& e) {
+        const std::string what = e.what();
+        EXPECT_EQ(e.line(), line_of(text, "duration = ="));
+        EXPECT_EQ(what.rfind(fmt::format("broken.toml:{}: TOML syntax error", e.line()), 0), 0u) << what;
+    }
+}
+
+TEST(ScenarioFile, SetOverridesChangeValues) {
+    Scenario sc = read_scenario(kValid2D, "x.toml", {"simulation.duration=0.002"});
+    EXPECT_EQ(sc.control.duration, 0.002);
+    Scenario plain = read_scenario(kValid2D, "x.toml");
+    EXPECT_EQ(plain.control.duration, 5e-6);
+    // Arrays of tables ([[particles]]) cannot be addressed.
+    expect_input_error(kValid2D, "particles.0.radius", {"'particles' is not a table"}, {"particles.0.radius=0.002"}, "--set");
+}
+
+TEST(ScenarioFile, SetOverridesOfSeveralKinds) {
+    Scenario sc = read_scenario(kValid2D, "x.toml",
+                                {"simulation.duration=0.002", "simulation.time_step=auto", "simulation.gravity=[0.0, -9.81]",
+                                 "simulation.output_interval=7"});
+    EXPECT_EQ(sc.control.duration, 0.002);
+    EXPECT_EQ(sc.control.output_interval, 7);
+    const World<2>& w = *std::get<std::unique_ptr<World<2>>>(sc.world);
+    EXPECT_TRUE(w.settings.auto_time_step);  // a bare word is a string
+    EXPECT_EQ(w.settings.gravity[1], -9.81);
+    EXPECT_NEAR(w.time_step(), 0.8 * w.critical_time_step(), 1e-20);
+    // The last override of a key wins; an override can add a key that the file omits.
+    sc = read_scenario(kValid2D, "x.toml", {"simulation.duration=1e-3", "simulation.duration=2e-3", "bonding.gap_tolerance=3e-6"});
+    EXPECT_EQ(sc.control.duration, 2e-3);
+    EXPECT_EQ(sc.bonds_installed, 1);
+    // Overrides are checked like the file: a typo, a bad value, a malformed assignment.
+    expect_input_error(kValid2D, "simulation.duraton", {"unknown key", "did you mean 'duration'?"}, {"simulation.duraton=1e-3"});
+    expect_input_error(kValid2D, "simulation.duration", {"-1 is outside (0, inf] s"}, {"simulation.duration=-1"});
+    expect_input_error(kValid2D, "nonsense", {"expected section.key=value"}, {"nonsense"}, "--set");
+}
+
+TEST(ScenarioFile, LoadFromDiskNamesAMissingFile) {
+    try {
+        load_scenario_file("/nonexistent/dir/none.toml");
+        FAIL() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_EQ(std::string(e.what()), "/nonexistent/dir/none.toml: cannot open the scenario file");
+    }
+}
+
+}  // namespace
+}  // namespace rockdem

@@ -1,0 +1,40 @@
+# Command-line tests (included from tests/CMakeLists.txt).
+#  - cli.bad_input.<name>: every tests/io/bad_input/*.toml is refused with exit code 2 and the message its
+#    first line `# expect: <regex>` describes (label cli).
+#  - smoke.example.<name>: every examples/*.toml runs to completion and writes its four outputs (label smoke).
+#  - smoke.bond_tension_crack_log: the single-bond example breaks exactly once, in tension, at step 715.
+set(_cli_dir ${CMAKE_CURRENT_LIST_DIR})
+set(_cli_out ${PROJECT_BINARY_DIR}/test_runs)
+
+file(GLOB _bad_inputs CONFIGURE_DEPENDS ${_cli_dir}/../io/bad_input/*.toml)
+foreach(_file IN LISTS _bad_inputs)
+  get_filename_component(_name ${_file} NAME_WE)
+  add_test(NAME cli.bad_input.${_name}
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rockdem> -DSCENARIO=${_file} -DOUT=${_cli_out}/bad_${_name}
+                   -P ${_cli_dir}/check_bad_input.cmake)
+  set_tests_properties(cli.bad_input.${_name} PROPERTIES LABELS cli TIMEOUT 60)
+endforeach()
+
+# The program's own argument errors are bad input too (exit code 2).
+add_test(NAME cli.missing_scenario_file
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rockdem> -DSCENARIO=${_cli_dir}/no_such_file.toml
+                 -DOUT=${_cli_out}/missing -P ${_cli_dir}/check_missing_file.cmake)
+set_tests_properties(cli.missing_scenario_file PROPERTIES LABELS cli TIMEOUT 60)
+
+file(GLOB _examples CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/*.toml)
+foreach(_file IN LISTS _examples)
+  get_filename_component(_name ${_file} NAME_WE)
+  add_test(NAME smoke.example.${_name}
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rockdem> -DSCENARIO=${_file} -DOUT=${_cli_out}/example_${_name}
+                   -P ${_cli_dir}/check_example.cmake)
+  set_tests_properties(smoke.example.${_name} PROPERTIES LABELS smoke TIMEOUT 900)
+endforeach()
+
+# time [s],step,particle_i,particle_j,x,y,mode,normal_force,shear_force: step 715, pair (0, 1), at
+# x = r + opening/2 = 1.0025 mm, tensile, with the trial force k_n * 715 * 7 nm = 1.001e5 N/m.
+add_test(NAME smoke.bond_tension_crack_log
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rockdem> -DSCENARIO=${PROJECT_SOURCE_DIR}/examples/bond_tension.toml
+                 -DOUT=${_cli_out}/bond_tension_crack_log -DBROKEN_BONDS_ROWS=1
+                 "-DBROKEN_BONDS_REGEX=^7\\.15e-06,715,0,1,0\\.001002[45][0-9]*,0,tensile,100[01][0-9][0-9](\\.[0-9]+)?,0$"
+                 -P ${_cli_dir}/check_example.cmake)
+set_tests_properties(smoke.bond_tension_crack_log PROPERTIES LABELS smoke TIMEOUT 120)
