@@ -351,10 +351,17 @@ void World<D>::update_neighbour_list(bool force_rebuild) {
         if (!finite) {
             Index bad = 0;
             while (bad < n && std::isfinite(norm2(particles.position[bad]))) ++bad;
+            real stiffness = 0;
+            for (Index a = 0; a < interactions.material_count(); ++a)
+                for (Index b = 0; b < interactions.material_count(); ++b)
+                    if (interactions.get(a, b).defined)
+                        stiffness = std::max({stiffness, interactions.get(a, b).normal_stiffness,
+                                              interactions.get(a, b).shear_stiffness});
             throw RunError(fmt::format(
                 "step {} (t = {:.6g} s): particle {} has a non-finite position; the run went unstable. The time "
-                "step {:.4g} s is likely too large for the contact stiffness (critical estimate {:.4g} s)",
-                step_, time_, bad, dt_, critical_time_step()));
+                "step {:.4g} s is likely too large for the contact stiffness (critical estimate {:.4g} s; stiffest "
+                "contact k = {:.4g} {})",
+                step_, time_, bad, dt_, critical_time_step(), stiffness, D == 2 ? "Pa" : "N/m"));
         }
         real max_wall_move = 0;
         for (std::size_t q = 0; q < primitives.size(); ++q)
@@ -518,7 +525,11 @@ void World<D>::compute_contact_forces() {
         const real distance = norm(d);
         ContactGeometry<D> g;
         g.distance = distance;
-        g.contact_distance = r[i] + r[j];
+        // A pair bonded while overlapping (a packing denser than its discs allow) keeps its installation
+        // distance d0 as the touching distance after the bond breaks, so that the packing's overlaps never
+        // turn into pre-stress, bonded or broken.
+        const real bond_length = contacts.bond_length[k];
+        g.contact_distance = bond_length > 0 ? std::min(r[i] + r[j], bond_length) : r[i] + r[j];
         const std::uint8_t state = contacts.state[k];
         const bool may_touch = (state & kBonded) || distance < g.contact_distance;
         if (!may_touch || distance == 0) {  // apart and unbonded: no force, no spring
@@ -533,7 +544,7 @@ void World<D>::compute_contact_forces() {
         }
         g.normal = d / distance;
         // Contact point: the middle of the overlap (or of the gap of a stretched bond).
-        const real overlap = g.contact_distance - distance;
+        const real overlap = r[i] + r[j] - distance;  // geometric overlap (negative: a gap)
         const Vec<D> point = x[i] + (r[i] - 0.5 * overlap) * g.normal;
         const Vec<D> arm_i = point - x[i], arm_j = point - x[j];
         // Relative velocity of j with respect to i at the contact point, over the last step (v^(n-1/2)).
