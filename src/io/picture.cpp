@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <set>
 #include <memory>
 #include <numbers>
 #include <numeric>
@@ -144,15 +146,130 @@ bool clip_line(double px, double py, double tx, double ty, double x0, double y0,
     return true;
 }
 
+/// A wall of triangles, already projected to pixels. Faces seen at an angle are filled as one shape and
+/// outlined along their boundary and silhouette edges (not their inner edges). Faces seen edge-on (the
+/// sides of a prism along the view axis, such as the 3D cutting tool) project to segments; these are
+/// chained into closed outlines and filled when they close.
+using Pixel = std::array<double, 2>;
+struct PixelKey {
+    long x, y;
+    auto operator<=>(const PixelKey&) const = default;
+};
+PixelKey pixel_key(const Pixel& p) { return {std::lround(p[0] * 20), std::lround(p[1] * 20)}; }
+
+void draw_triangle_wall(cairo_t* cr, const std::vector<std::array<Pixel, 3>>& triangles, double line_width) {
+    std::vector<std::array<Pixel, 3>> faces;
+    std::vector<int> facing;
+    std::vector<std::pair<Pixel, Pixel>> edge_on;
+    for (const auto& t : triangles) {
+        const double area2 = (t[1][0] - t[0][0]) * (t[2][1] - t[0][1]) - (t[1][1] - t[0][1]) * (t[2][0] - t[0][0]);
+        double longest = 0;
+        Pixel a = t[0], b = t[1];
+        for (int i = 0; i < 3; ++i) {
+            const Pixel &u = t[i], &v = t[(i + 1) % 3];
+            const double d = std::hypot(v[0] - u[0], v[1] - u[1]);
+            if (d > longest) longest = d, a = u, b = v;
+        }
+        if (longest == 0) continue;
+        if (std::abs(area2) / longest < 0.75) {
+            edge_on.push_back({a, b});  // edge-on: the longest side spans the three (nearly) collinear points
+        } else {
+            faces.push_back(t);
+            facing.push_back(area2 > 0 ? 1 : -1);
+        }
+    }
+    if (!faces.empty()) {
+        cairo_push_group(cr);
+        set_colour(cr, kWallFill);
+        cairo_set_line_width(cr, 1.0);
+        for (const auto& t : faces) {
+            cairo_new_path(cr);
+            cairo_move_to(cr, t[0][0], t[0][1]);
+            cairo_line_to(cr, t[1][0], t[1][1]);
+            cairo_line_to(cr, t[2][0], t[2][1]);
+            cairo_close_path(cr);
+            cairo_fill_preserve(cr);
+            cairo_stroke(cr);
+        }
+        cairo_pop_group_to_source(cr);
+        cairo_paint_with_alpha(cr, 0.88);
+        struct Edge {
+            Pixel a, b;
+            int count = 0, facing = 0;
+        };
+        std::map<std::pair<PixelKey, PixelKey>, Edge> edges;
+        for (std::size_t f = 0; f < faces.size(); ++f)
+            for (int i = 0; i < 3; ++i) {
+                const Pixel &a = faces[f][i], &b = faces[f][(i + 1) % 3];
+                auto key = std::minmax(pixel_key(a), pixel_key(b));
+                Edge& e = edges[{key.first, key.second}];
+                e.a = a, e.b = b, ++e.count, e.facing += facing[f];
+            }
+        set_colour(cr, kWall);
+        cairo_set_line_width(cr, line_width);
+        for (const auto& [key, e] : edges) {
+            if (e.count > 1 && std::abs(e.facing) == e.count) continue;  // inside a surface
+            cairo_move_to(cr, e.a[0], e.a[1]);
+            cairo_line_to(cr, e.b[0], e.b[1]);
+        }
+        cairo_stroke(cr);
+    }
+    if (!edge_on.empty()) {
+        std::map<std::pair<PixelKey, PixelKey>, std::pair<Pixel, Pixel>> unique;
+        for (const auto& [a, b] : edge_on) {
+            const PixelKey ka = pixel_key(a), kb = pixel_key(b);
+            if (ka == kb) continue;
+            unique[std::minmax(ka, kb)] = {a, b};
+        }
+        std::map<PixelKey, std::vector<std::pair<PixelKey, PixelKey>>> at;
+        for (const auto& [key, seg] : unique) at[key.first].push_back(key), at[key.second].push_back(key);
+        bool closed = unique.size() >= 3;
+        for (const auto& [k, list] : at) closed = closed && list.size() == 2;
+        cairo_new_path(cr);
+        if (closed) {
+            std::set<std::pair<PixelKey, PixelKey>> used;
+            for (const auto& [start, seg0] : unique) {
+                if (used.count(start)) continue;
+                PixelKey vertex = start.first;
+                auto seg = start;
+                const Pixel& p0 = pixel_key(seg0.first) == vertex ? seg0.first : seg0.second;
+                cairo_move_to(cr, p0[0], p0[1]);
+                while (!used.count(seg)) {
+                    used.insert(seg);
+                    vertex = seg.first == vertex ? seg.second : seg.first;
+                    const auto& pts = unique[seg];
+                    const Pixel& q = pixel_key(pts.first) == vertex ? pts.first : pts.second;
+                    cairo_line_to(cr, q[0], q[1]);
+                    const auto& next = at[vertex];
+                    seg = next[0] == seg ? next[1] : next[0];
+                }
+                cairo_close_path(cr);
+            }
+            cairo_set_fill_rule(cr, CAIRO_FILL_RULE_EVEN_ODD);
+            set_colour(cr, kWallFill);
+            cairo_fill_preserve(cr);
+            cairo_set_fill_rule(cr, CAIRO_FILL_RULE_WINDING);
+        } else {
+            for (const auto& [key, seg] : unique) {
+                cairo_move_to(cr, seg.first[0], seg.first[1]);
+                cairo_line_to(cr, seg.second[0], seg.second[1]);
+            }
+        }
+        set_colour(cr, kWall);
+        cairo_set_line_width(cr, line_width);
+        cairo_stroke(cr);
+    }
+}
+
 // ---- the particle snapshot ---------------------------------------------------------------------------
 
 struct LegendEntry {
-    enum class Kind { Disc, Crack, Wall } kind;
+    enum class Kind { Disc, Crack, Wall, ColourBar } kind;
     Rgb colour;
     std::string label;
 };
 
-/// View axes: horizontal h, vertical v, and the nearness axis (towards the viewer) h x v.
+/// View axes: horizontal h and vertical v; the view looks along -(h x v).
 template <int D>
 void view_axes(int view_axis, int& h, int& v) {
     if constexpr (D == 2) {
@@ -167,7 +284,7 @@ void view_axes(int view_axis, int& h, int& v) {
     }
 }
 
-/// Sign and axis of the coordinate that grows towards the viewer: (h x v) is +/- one of the axes.
+/// The coordinate along h x v, which grows towards the viewer.
 template <int D>
 double nearness(const Vec<D>& x, int h, int v) {
     if constexpr (D == 2) {
@@ -192,45 +309,56 @@ SnapshotFrame write_particle_snapshot(const std::string& path, const World<D>& w
     view_axes<D>(options.view_axis, ha, va);
     frame.horizontal_axis = ha, frame.vertical_axis = va;
 
-    // ---- the view: the particles' box, widened to the finite walls near it -------------------------
+    // ---- the view: the particles' box, widened to the finite walls near it. Far outliers (a particle
+    // flung away) do not shrink the picture: the box is limited to the bulk of the particles (their 1st to
+    // 99th percentile centres) widened by half its size on each side.
     double h0 = std::numeric_limits<double>::max(), h1 = std::numeric_limits<double>::lowest();
     double v0 = h0, v1 = h1;
-    for (Index i = 0; i < n; ++i) {
-        h0 = std::min(h0, p.position[i][ha] - p.radius[i]), h1 = std::max(h1, p.position[i][ha] + p.radius[i]);
-        v0 = std::min(v0, p.position[i][va] - p.radius[i]), v1 = std::max(v1, p.position[i][va] + p.radius[i]);
-    }
-    if (n == 0) h0 = v0 = -0.5, h1 = v1 = 0.5;
-    {
-        const double wh = h1 - h0, wv = v1 - v0;
-        const double ch0 = h0 - 0.5 * wh, ch1 = h1 + 0.5 * wh, cv0 = v0 - 0.5 * wv, cv1 = v1 + 0.5 * wv;
+    const bool given_window = options.window_max[0] > options.window_min[0] && options.window_max[1] > options.window_min[1];
+    if (given_window) {
+        h0 = options.window_min[0], v0 = options.window_min[1], h1 = options.window_max[0], v1 = options.window_max[1];
+    } else if (n == 0) {
+        h0 = v0 = -0.5, h1 = v1 = 0.5;
+    } else {
+        double r_max = 0;
+        for (real r : p.radius) r_max = std::max(r_max, r);
+        auto percentiles = [&](int axis, double& lo, double& hi) {
+            std::vector<double> c(static_cast<std::size_t>(n));
+            for (Index i = 0; i < n; ++i) c[std::size_t(i)] = p.position[i][axis];
+            const std::size_t a = std::size_t(0.01 * double(n - 1)), b = std::size_t(std::ceil(0.99 * double(n - 1)));
+            std::nth_element(c.begin(), c.begin() + long(a), c.end());
+            lo = c[a];
+            std::nth_element(c.begin(), c.begin() + long(b), c.end());
+            hi = c[b];
+        };
+        double ch0, ch1, cv0, cv1;
+        percentiles(ha, ch0, ch1);
+        percentiles(va, cv0, cv1);
+        const double bulk = std::max({ch1 - ch0, cv1 - cv0, 2 * r_max});
+        ch0 -= 0.5 * bulk + r_max, ch1 += 0.5 * bulk + r_max, cv0 -= 0.5 * bulk + r_max, cv1 += 0.5 * bulk + r_max;
+        auto include = [&](double h, double v) {
+            h0 = std::min(h0, std::clamp(h, ch0, ch1)), h1 = std::max(h1, std::clamp(h, ch0, ch1));
+            v0 = std::min(v0, std::clamp(v, cv0, cv1)), v1 = std::max(v1, std::clamp(v, cv0, cv1));
+        };
+        for (Index i = 0; i < n; ++i) {
+            const double h = p.position[i][ha], v = p.position[i][va], r = p.radius[i];
+            include(h - r, v - r);
+            include(h + r, v + r);
+        }
         for (const auto& pr : world.primitives) {
             const int count = pr.kind == PrimitiveKind::Plane ? 0 : pr.kind == PrimitiveKind::Segment ? 2 : 3;
-            for (int c = 0; c < count; ++c) {
-                h0 = std::min(h0, std::max(ch0, pr.vertex[c][ha])), h1 = std::max(h1, std::min(ch1, pr.vertex[c][ha]));
-                v0 = std::min(v0, std::max(cv0, pr.vertex[c][va])), v1 = std::max(v1, std::min(cv1, pr.vertex[c][va]));
-            }
+            for (int c = 0; c < count; ++c) include(pr.vertex[c][ha], pr.vertex[c][va]);
         }
     }
     double size = std::max(h1 - h0, v1 - v0);
     if (!(size > 0)) size = 1e-3;
-    h0 -= 0.03 * size, h1 += 0.03 * size, v0 -= 0.03 * size, v1 += 0.03 * size;
+    if (!given_window) h0 -= 0.03 * size, h1 += 0.03 * size, v0 -= 0.03 * size, v1 += 0.03 * size;
+    long outside = 0;
+    for (Index i = 0; i < n; ++i) {
+        const double h = p.position[i][ha], v = p.position[i][va];
+        outside += h < h0 || h > h1 || v < v0 || v > v1;
+    }
     const double view_w = std::max(h1 - h0, 1e-3 * size), view_h = std::max(v1 - v0, 1e-3 * size);
-
-    // ---- the layout: title band, the view, the band with the scale bar and the legend --------------
-    const int long_side = std::max(options.long_side, 300);
-    const double pad = 24, top_band = 62, bottom_band = 64;
-    const double scale = std::min((long_side - 2 * pad) / view_w, (long_side - top_band - bottom_band) / view_h);
-    const double plot_w = view_w * scale, plot_h = view_h * scale;
-    frame.width = int(std::ceil(std::max(plot_w + 2 * pad, 0.64 * long_side)));
-    frame.height = int(std::ceil(plot_h + top_band + bottom_band));
-    frame.scale = scale;
-    const double left = 0.5 * (frame.width - plot_w);
-    frame.origin_x = left - scale * h0;
-    frame.origin_y = top_band + scale * v1;
-    auto px = [&](const Vec<D>& x) { return frame.pixel(x[ha], x[va]); };
-
-    Canvas canvas(frame.width, frame.height);
-    cairo_t* cr = canvas.cr();
 
     // ---- colours ------------------------------------------------------------------------------------
     std::vector<int> broken(std::size_t(n), 0);
@@ -287,13 +415,77 @@ SnapshotFrame write_particle_snapshot(const std::string& path, const World<D>& w
             break;
         }
         case Colouring::Speed: {
-            for (Index i = 0; i < n; ++i) max_speed = std::max(max_speed, norm(p.velocity[i]));
-            for (Index i = 0; i < n; ++i) colour[i] = viridis(max_speed > 0 ? norm(p.velocity[i]) / max_speed : 0.0);
+            // The scale ends at the 99th percentile speed, so that a few flying particles do not leave the
+            // rest of the picture at the bottom of the scale; faster ones saturate.
+            std::vector<double> speed(static_cast<std::size_t>(n));
+            for (Index i = 0; i < n; ++i) speed[std::size_t(i)] = norm(p.velocity[i]);
+            double top = 0;
+            if (n > 0) {
+                std::vector<double> sorted = speed;
+                const std::size_t k = std::size_t(std::ceil(0.99 * double(n - 1)));
+                std::nth_element(sorted.begin(), sorted.begin() + long(k), sorted.end());
+                top = sorted[k];
+                max_speed = *std::max_element(speed.begin(), speed.end());
+            }
+            if (!(top > 0)) top = max_speed;
+            for (Index i = 0; i < n; ++i) colour[i] = viridis(top > 0 ? speed[std::size_t(i)] / top : 0.0);
+            legend.push_back({LegendEntry::Kind::ColourBar, kInk,
+                              fmt::format("{}{:.3g} m/s", max_speed > top * (1 + 1e-9) ? "\u2265 " : "", top)});
             break;
         }
     }
     if (!world.broken_bonds.empty()) legend.push_back({LegendEntry::Kind::Crack, kCrack, "broken bond"});
-    if (!world.walls.empty()) legend.push_back({LegendEntry::Kind::Wall, kWall, D == 2 ? "wall / tool" : "wall / tool"});
+    if (!world.walls.empty()) legend.push_back({LegendEntry::Kind::Wall, kWall, "wall / tool"});
+
+    // ---- the layout: title band, the view, the band with the scale bar and the legend --------------
+    const int long_side = std::max(options.long_side, 300);
+    const double pad = 24, top_band = 62, row_height = 26;
+    double bottom_band = 64;
+    const double scale = std::min((long_side - 2 * pad) / view_w, (long_side - top_band - bottom_band) / view_h);
+    const double plot_w = view_w * scale, plot_h = view_h * scale;
+    frame.width = int(std::ceil(std::max(plot_w + 2 * pad, 0.64 * long_side)));
+    // The scale bar sits at the left of the bottom band, the legend at its right; a legend that does not
+    // fit beside the scale bar goes below it, in as many rows as it needs.
+    const double bar_length = round_length(0.15 * view_w);
+    const std::string bar_label = length_label(bar_length);
+    std::vector<double> entry_width;
+    double scale_block = 0;
+    {
+        Canvas measure(1, 1);
+        scale_block = bar_length * scale + 10 + text_width(measure.cr(), bar_label, 14);
+        for (const auto& e : legend)
+            entry_width.push_back(e.kind == LegendEntry::Kind::ColourBar
+                                      ? text_width(measure.cr(), "speed  0", 12) + 236 + text_width(measure.cr(), e.label, 12)
+                                      : 19 + text_width(measure.cr(), e.label, 13));
+    }
+    std::vector<std::vector<std::size_t>> rows(1);  // legend entries per row, left to right
+    {
+        const double gap = 16;
+        double total = 0;
+        for (double w : entry_width) total += w + gap;
+        if (total - gap > frame.width - 2 * pad - scale_block - 30) {
+            rows.assign(1, {});
+            rows.emplace_back();
+            double used = 0;
+            for (std::size_t k = 0; k < legend.size(); ++k) {
+                if (!rows.back().empty() && used + entry_width[k] > frame.width - 2 * pad) rows.emplace_back(), used = 0;
+                rows.back().push_back(k);
+                used += entry_width[k] + gap;
+            }
+        } else {
+            for (std::size_t k = 0; k < legend.size(); ++k) rows[0].push_back(k);
+        }
+        bottom_band += row_height * double(rows.size() - 1);
+    }
+    frame.height = int(std::ceil(plot_h + top_band + bottom_band));
+    frame.scale = scale;
+    const double left = 0.5 * (frame.width - plot_w);
+    frame.origin_x = left - scale * h0;
+    frame.origin_y = top_band + scale * v1;
+    auto px = [&](const Vec<D>& x) { return frame.pixel(x[ha], x[va]); };
+
+    Canvas canvas(frame.width, frame.height);
+    cairo_t* cr = canvas.cr();
 
     // ---- particles ------------------------------------------------------------------------------------
     cairo_save(cr);
@@ -341,6 +533,7 @@ SnapshotFrame write_particle_snapshot(const std::string& path, const World<D>& w
         const Vec<D> d = p.position[e.j] - p.position[e.i];
         const double dist = norm(d);
         const double ri = p.radius[e.i], rj = p.radius[e.j];
+        if (dist - ri - rj > 0.5 * std::min(ri, rj)) continue;  // opened wide: the gap itself shows the crack
         const Vec<D> point = dist > 0 ? p.position[e.i] + (ri - 0.5 * (ri + rj - dist)) * (d / dist) : p.position[e.i];
         const auto c = px(point);
         double nx = d[ha], ny = -d[va];  // the bond direction on screen
@@ -391,28 +584,11 @@ SnapshotFrame write_particle_snapshot(const std::string& path, const World<D>& w
             cairo_stroke(cr);
             continue;
         }
-        // Triangles: their union as one solid shape (no inner edges), slightly transparent.
-        bool any_triangle = false;
-        for (Index q = first; q < first + count; ++q) any_triangle |= world.primitives[q].kind == PrimitiveKind::Triangle;
-        if (any_triangle) {
-            cairo_push_group(cr);
-            set_colour(cr, kWallFill);
-            cairo_set_line_width(cr, 2.0);
-            for (Index q = first; q < first + count; ++q) {
-                const auto& pr = world.primitives[q];
-                if (pr.kind != PrimitiveKind::Triangle) continue;
-                cairo_new_path(cr);
-                for (int k = 0; k < 3; ++k) {
-                    const auto a = px(pr.vertex[k]);
-                    k == 0 ? cairo_move_to(cr, a[0], a[1]) : cairo_line_to(cr, a[0], a[1]);
-                }
-                cairo_close_path(cr);
-                cairo_fill_preserve(cr);
-                cairo_stroke(cr);
-            }
-            cairo_pop_group_to_source(cr);
-            cairo_paint_with_alpha(cr, 0.88);
-        }
+        std::vector<std::array<Pixel, 3>> triangles;
+        for (Index q = first; q < first + count; ++q)
+            if (const auto& pr = world.primitives[q]; pr.kind == PrimitiveKind::Triangle)
+                triangles.push_back({px(pr.vertex[0]), px(pr.vertex[1]), px(pr.vertex[2])});
+        if (!triangles.empty()) draw_triangle_wall(cr, triangles, wall_width);
         for (Index q = first; q < first + count; ++q) {
             const auto& pr = world.primitives[q];
             if (pr.kind == PrimitiveKind::Segment) {
@@ -466,9 +642,9 @@ SnapshotFrame write_particle_snapshot(const std::string& path, const World<D>& w
 
     // ---- title band -------------------------------------------------------------------------------------
     text(cr, pad, 36, title, 21, kInk, 0, Weight::Bold);
-    const std::string info =
-        fmt::format("t = {:.4g} ms   {} particles   {} broken bond{}", world.time() * 1e3, n, world.broken_bonds.size(),
-                    world.broken_bonds.size() == 1 ? "" : "s");
+    std::string info = fmt::format("t = {:.4g} ms   {} particles   {} broken bond{}", world.time() * 1e3, n,
+                                   world.broken_bonds.size(), world.broken_bonds.size() == 1 ? "" : "s");
+    if (outside > 0) info += fmt::format("   ({} outside the view)", outside);
     text(cr, frame.width - pad, 36, info, 13, kMutedInk, 1);
     cairo_set_line_width(cr, 1.0);
     set_colour(cr, Rgb{0.85, 0.86, 0.88});
@@ -476,11 +652,10 @@ SnapshotFrame write_particle_snapshot(const std::string& path, const World<D>& w
     cairo_line_to(cr, frame.width - pad, top_band - 10.5);
     cairo_stroke(cr);
 
-    // ---- bottom band: scale bar (left), legend or colour bar (right) -----------------------------------
+    // ---- bottom band: scale bar (left), legend (right) --------------------------------------------------
     const double base_y = top_band + plot_h + 40;
     {
-        const double bar = round_length(0.2 * view_w);
-        const double bar_px = bar * scale;
+        const double bar_px = bar_length * scale;
         const double x0 = pad;
         set_colour(cr, kInk);
         cairo_rectangle(cr, x0, base_y - 8, bar_px, 6);
@@ -491,57 +666,23 @@ SnapshotFrame write_particle_snapshot(const std::string& path, const World<D>& w
             cairo_line_to(cr, x, base_y + 3);
         }
         cairo_stroke(cr);
-        text(cr, x0 + bar_px + 10, base_y, length_label(bar), 14, kInk);
+        text(cr, x0 + bar_px + 10, base_y, bar_label, 14, kInk);
     }
-    if (colouring == Colouring::Speed) {
-        const double bar_w = 220, bar_h = 12;
-        const double x1 = frame.width - pad - text_width(cr, fmt::format("{:.3g} m/s", max_speed), 12) - 8;
-        const double x0 = x1 - bar_w;
-        cairo_pattern_t* g = cairo_pattern_create_linear(x0, 0, x1, 0);
-        for (int k = 0; k <= 10; ++k) {
-            const Rgb c = viridis(k / 10.0);
-            cairo_pattern_add_color_stop_rgb(g, k / 10.0, c.r, c.g, c.b);
-        }
-        cairo_rectangle(cr, x0, base_y - 12, bar_w, bar_h);
-        cairo_set_source(cr, g);
-        cairo_fill(cr);
-        cairo_pattern_destroy(g);
-        text(cr, x1 + 8, base_y - 1.5, fmt::format("{:.3g} m/s", max_speed), 12, kInk);
-        text(cr, x0 - 8, base_y - 1.5, "speed  0", 12, kInk, 1);
-        // The remaining legend entries (cracks, walls) go left of the colour bar.
-        double x = x0 - 8 - text_width(cr, "speed  0", 12) - 24;
-        for (auto it = legend.rbegin(); it != legend.rend(); ++it) {
-            const double w = text_width(cr, it->label, 13);
-            x -= w + 26;
-            const double sx = x + 8, sy = base_y - 5;
-            if (it->kind == LegendEntry::Kind::Crack) {
-                set_colour(cr, kCrack);
-                cairo_set_line_width(cr, 2.2);
-                cairo_move_to(cr, sx - 3, sy + 6);
-                cairo_line_to(cr, sx + 3, sy - 6);
-                cairo_stroke(cr);
-            } else {
-                set_colour(cr, kWall);
-                cairo_rectangle(cr, sx - 7, sy - 2, 14, 4);
-                cairo_fill(cr);
-            }
-            text(cr, x + 20, base_y, it->label, 13, kInk);
-            x -= 14;
-        }
-    } else {
-        // Legend entries laid out right to left, ending at the right margin.
-        double x = frame.width - pad;
-        for (auto it = legend.rbegin(); it != legend.rend(); ++it) {
-            const double w = text_width(cr, it->label, 13);
-            x -= w + 22;
-            const double sx = x + 7, sy = base_y - 5;
-            switch (it->kind) {
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+        const double y = base_y + row_height * double(r);
+        double x = frame.width - pad;  // right-aligned rows
+        for (std::size_t k : rows[r]) x -= entry_width[k] + 16;
+        x += 16;
+        for (std::size_t k : rows[r]) {
+            const LegendEntry& e = legend[k];
+            const double sx = x + 7, sy = y - 5;
+            switch (e.kind) {
                 case LegendEntry::Kind::Disc:
                     cairo_new_path(cr);
                     cairo_arc(cr, sx, sy, 6.5, 0, 2 * std::numbers::pi);
-                    set_colour(cr, it->colour);
+                    set_colour(cr, e.colour);
                     cairo_fill_preserve(cr);
-                    set_colour(cr, scaled(it->colour, 0.72));
+                    set_colour(cr, scaled(e.colour, 0.72));
                     cairo_set_line_width(cr, 0.8);
                     cairo_stroke(cr);
                     break;
@@ -557,9 +698,24 @@ SnapshotFrame write_particle_snapshot(const std::string& path, const World<D>& w
                     cairo_rectangle(cr, sx - 7, sy - 2, 14, 4);
                     cairo_fill(cr);
                     break;
+                case LegendEntry::Kind::ColourBar: {
+                    text(cr, x, y - 1.5, "speed  0", 12, kInk);
+                    const double x0 = x + text_width(cr, "speed  0", 12) + 8, bar_w = 220;
+                    cairo_pattern_t* g = cairo_pattern_create_linear(x0, 0, x0 + bar_w, 0);
+                    for (int q = 0; q <= 10; ++q) {
+                        const Rgb c = viridis(q / 10.0);
+                        cairo_pattern_add_color_stop_rgb(g, q / 10.0, c.r, c.g, c.b);
+                    }
+                    cairo_rectangle(cr, x0, y - 12, bar_w, 12);
+                    cairo_set_source(cr, g);
+                    cairo_fill(cr);
+                    cairo_pattern_destroy(g);
+                    text(cr, x0 + bar_w + 8, y - 1.5, e.label, 12, kInk);
+                    break;
+                }
             }
-            text(cr, x + 19, base_y, it->label, 13, kInk);
-            x -= 16;
+            if (e.kind != LegendEntry::Kind::ColourBar) text(cr, x + 19, y, e.label, 13, kInk);
+            x += entry_width[k] + 16;
         }
     }
     canvas.save(path);
@@ -622,11 +778,75 @@ void write_curve_plot(const std::string& path, const std::vector<CurveSeries>& s
         const double m = 0.06 * (y1 - y0);
         y0 -= m, y1 += m;
     }
+    // An end close to a round tick value moves out to it (0 rather than 0.2 at the start of a curve).
+    auto snap = [](double& lo, double& hi, int target) {
+        const double step = round_length((hi - lo) / (target - 1)), range = hi - lo;
+        const double a = std::floor(lo / step + 1e-9) * step, b = std::ceil(hi / step - 1e-9) * step;
+        if (lo - a <= 0.03 * range) lo = a;
+        if (b - hi <= 0.03 * range) hi = b;
+    };
+    snap(x0, x1, 8);
+    snap(y0, y1, 7);
     auto X = [&](double x) { return left + (x - x0) / (x1 - x0) * pw; };
     auto Y = [&](double y) { return top + (y1 - y) / (y1 - y0) * ph; };
 
     Canvas canvas(width, height);
     cairo_t* cr = canvas.cr();
+    const int ns = int(series.size());
+    auto series_colour = [&](int k) { return kPalette[k % kPaletteSize]; };
+
+    // ---- the legend's place: the corner where it hides the least of the curves; where every corner
+    // hides some, the y range grows upwards to make room for it above the data -------------------------------
+    struct Entry {
+        std::string name;
+        Rgb colour;
+        bool dashed;
+    };
+    std::vector<Entry> entries;
+    for (int k = 0; k < ns; ++k)
+        if (!series[std::size_t(k)].name.empty()) entries.push_back({series[std::size_t(k)].name, series_colour(k), false});
+    for (std::size_t r = 0; r < reference_lines.size(); ++r)
+        if (!reference_lines[r].name.empty()) entries.push_back({reference_lines[r].name, series_colour(ns + int(r)), true});
+    const double row = 21, font = 13, margin = 12;
+    double bw = 0, bh = 0, bx = 0, by = 0;
+    if (!entries.empty()) {
+        double tw = 0;
+        for (const auto& e : entries) tw = std::max(tw, text_width(cr, e.name, font));
+        bw = tw + 54, bh = row * double(entries.size()) + 12;
+        // Samples every few pixels along the curves and the reference lines inside a box.
+        auto hidden_in = [&](double x_lo, double y_lo) {
+            long hidden = 0;
+            auto inside = [&](double x, double y) { return x >= x_lo && x <= x_lo + bw && y >= y_lo && y <= y_lo + bh; };
+            for (const auto& s : series)
+                for (std::size_t q = 0; q + 1 < std::min(s.x.size(), s.y.size()); ++q) {
+                    if (!std::isfinite(s.x[q]) || !std::isfinite(s.y[q]) || !std::isfinite(s.x[q + 1]) || !std::isfinite(s.y[q + 1]))
+                        continue;
+                    const double ax = X(s.x[q]), ay = Y(s.y[q]), cx = X(s.x[q + 1]), cy = Y(s.y[q + 1]);
+                    const int steps = 1 + int(std::min(std::hypot(cx - ax, cy - ay), 2000.0) / 4);
+                    for (int k = 0; k < steps; ++k) hidden += inside(ax + (cx - ax) * k / steps, ay + (cy - ay) * k / steps);
+                }
+            for (const auto& r : reference_lines)
+                if (std::isfinite(r.value) && inside(x_lo, Y(r.value))) hidden += long(bw / 4);
+            return hidden;
+        };
+        auto best_corner = [&](long& fewest) {
+            const double cx[2] = {left + pw - margin - bw, left + margin}, cy[2] = {top + margin, top + ph - margin - bh};
+            fewest = std::numeric_limits<long>::max();
+            for (int corner = 0; corner < 4; ++corner) {
+                const long h = hidden_in(cx[corner % 2], cy[corner / 2]);
+                if (h < fewest) fewest = h, bx = cx[corner % 2], by = cy[corner / 2];
+            }
+        };
+        long fewest = 0;
+        best_corner(fewest);
+        if (fewest > 0) {
+            // The data's top moves down by the legend's height: y1' with (y1' - y1) / (y1' - y0) = f.
+            const double f = std::min((bh + 2 * margin) / ph, 0.5);
+            y1 = (y1 - f * y0) / (1 - f);
+            snap(y0, y1, 7);
+            best_corner(fewest);
+        }
+    }
 
     // ---- grid, ticks, labels ------------------------------------------------------------------------------
     const auto xt = nice_ticks(x0, x1, 8), yt = nice_ticks(y0, y1, 7);
@@ -658,11 +878,35 @@ void write_curve_plot(const std::string& path, const std::vector<CurveSeries>& s
         cairo_move_to(cr, left - 5, y), cairo_line_to(cr, left, y);
     }
     cairo_stroke(cr);
-    for (double t : xt) text(cr, X(t), top + ph + 21, tick_label(t, xstep), 12.5, kInk, 0.5);
-    for (double t : yt) text(cr, left - 9, Y(t) + 4.5, tick_label(t, ystep), 12.5, kInk, 1);
+    // Very large or small values: the tick labels are in units of 10^e (e a multiple of 3), said at the
+    // end of the axis.
+    auto exponent_of = [](const std::vector<double>& ticks) {
+        double m = 0;
+        for (double t : ticks) m = std::max(m, std::abs(t));
+        if (m >= 1e4 || (m > 0 && m < 1e-2)) return 3 * int(std::floor(std::log10(m) / 3));
+        return 0;
+    };
+    auto draw_exponent = [&](double x, double y, int e, double align) {
+        const std::string base = "\u00d710", power = fmt::format("{}", e);
+        const double wb = text_width(cr, base, 12.5), wp = text_width(cr, power, 9.5);
+        const double x_start = x - align * (wb + wp + 1);
+        text(cr, x_start, y, base, 12.5, kInk);
+        text(cr, x_start + wb + 1, y - 6, power, 9.5, kInk);
+    };
+    const int xe = exponent_of(xt), ye = exponent_of(yt);
+    const double xs = std::pow(10.0, -xe), ys = std::pow(10.0, -ye);
+    double widest = 0;
+    for (double t : xt) text(cr, X(t), top + ph + 21, tick_label(t * xs, xstep * xs), 12.5, kInk, 0.5);
+    for (double t : yt) {
+        const std::string label = tick_label(t * ys, ystep * ys);
+        widest = std::max(widest, text_width(cr, label, 12.5));
+        text(cr, left - 9, Y(t) + 4.5, label, 12.5, kInk, 1);
+    }
+    if (xe != 0) draw_exponent(left + pw, top + ph + 40, xe, 1);
+    if (ye != 0) draw_exponent(left, top - 9, ye, 0);
     text(cr, left + 0.5 * pw, height - 18, x_label, 14.5, kInk, 0.5);
     cairo_save(cr);
-    cairo_translate(cr, 24, top + 0.5 * ph);
+    cairo_translate(cr, std::max(18.0, left - 9 - widest - 16), top + 0.5 * ph);
     cairo_rotate(cr, -std::numbers::pi / 2);
     text(cr, 0, 0, y_label, 14.5, kInk, 0.5);
     cairo_restore(cr);
@@ -674,8 +918,6 @@ void write_curve_plot(const std::string& path, const std::vector<CurveSeries>& s
     cairo_clip(cr);
     cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
-    const int ns = int(series.size());
-    auto series_colour = [&](int k) { return kPalette[k % kPaletteSize]; };
     for (std::size_t r = 0; r < reference_lines.size(); ++r) {
         if (!std::isfinite(reference_lines[r].value)) continue;
         const double dash[] = {9.0, 5.0};
@@ -711,40 +953,8 @@ void write_curve_plot(const std::string& path, const std::vector<CurveSeries>& s
     cairo_rectangle(cr, std::round(left) + 0.5, std::round(top) + 0.5, std::round(pw), std::round(ph));
     cairo_stroke(cr);
 
-    // ---- legend, in the corner that hides the fewest data points ----------------------------------------
-    struct Entry {
-        std::string name;
-        Rgb colour;
-        bool dashed;
-    };
-    std::vector<Entry> entries;
-    for (int k = 0; k < ns; ++k)
-        if (!series[std::size_t(k)].name.empty()) entries.push_back({series[std::size_t(k)].name, series_colour(k), false});
-    for (std::size_t r = 0; r < reference_lines.size(); ++r)
-        if (!reference_lines[r].name.empty()) entries.push_back({reference_lines[r].name, series_colour(ns + int(r)), true});
+    // ---- legend ----------------------------------------------------------------------------------------
     if (!entries.empty()) {
-        const double row = 21, font = 13;
-        double tw = 0;
-        for (const auto& e : entries) tw = std::max(tw, text_width(cr, e.name, font));
-        const double bw = tw + 54, bh = row * double(entries.size()) + 12, m = 12;
-        const double cx[2] = {left + pw - m - bw, left + m}, cy[2] = {top + m, top + ph - m - bh};
-        int best = 0;
-        long fewest = std::numeric_limits<long>::max();
-        for (int corner = 0; corner < 4; ++corner) {
-            const double bx = cx[corner % 2], by = cy[corner / 2];
-            long hidden = 0;
-            for (const auto& s : series)
-                for (std::size_t q = 0; q < std::min(s.x.size(), s.y.size()); ++q) {
-                    const double x = X(s.x[q]), y = Y(s.y[q]);
-                    hidden += x >= bx && x <= bx + bw && y >= by && y <= by + bh;
-                }
-            for (const auto& r : reference_lines) {
-                const double y = Y(r.value);
-                hidden += (y >= by && y <= by + bh) ? 20 : 0;
-            }
-            if (hidden < fewest) fewest = hidden, best = corner;
-        }
-        const double bx = cx[best % 2], by = cy[best / 2];
         cairo_rectangle(cr, std::round(bx) + 0.5, std::round(by) + 0.5, std::round(bw), std::round(bh));
         set_colour(cr, kBackground, 0.92);
         cairo_fill_preserve(cr);

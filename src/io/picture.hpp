@@ -22,6 +22,9 @@ struct SnapshotOptions {
     /// plane, seen from -y); 2: x to the right, y up; 0: y to the right, z up. Ignored in 2D (x right, y up).
     int view_axis = 1;
     int long_side = 1000;  ///< image size of the longer side [px]
+    /// The view's corners in view coordinates (h, v) [m], used as given when max > min on both axes; by
+    /// default the view holds the particles (all but far outliers) and the walls near them.
+    std::array<double, 2> window_min{}, window_max{};
 };
 
 /// Where a snapshot put the world: the pixel of the view coordinates (h, v) (the world coordinates along
@@ -35,9 +38,10 @@ struct SnapshotFrame {
 };
 
 /// A PNG of the particles: discs to scale in 2D, shaded spheres drawn back to front in 3D; the broken bonds
-/// as short dark marks across their contact points (the cracks); walls and tools as thick dark lines and
-/// filled polygons (planes clipped to the view); a title, the time and counts, a legend and a scale bar in
-/// mm. Throws RunError when the file cannot be written.
+/// as short dark marks across their contact points while the crack is still narrow; walls and tools as
+/// thick dark lines and filled polygons (planes clipped to the view); a title, the time and counts, a
+/// legend and a scale bar in mm. Returns where the world was drawn. Throws RunError when the file cannot
+/// be written.
 template <int D>
 SnapshotFrame write_particle_snapshot(const std::string& path, const World<D>& world, Colouring colouring,
                                       const std::string& title, const SnapshotOptions& options = {});

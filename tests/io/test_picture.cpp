@@ -1,0 +1,250 @@
+// Pictures: the files are PNGs of the announced size, and something was drawn where it should be.
+// Set ROCKDEM_PICTURE_OUT to a directory to keep the pictures for a look.
+#include <cairo.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "io/picture.hpp"
+#include "support/world_builder.hpp"
+
+using namespace rockdem;
+using namespace rockdem::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Png {
+    bool signature = false;
+    long width = -1, height = -1;
+};
+
+Png png_header(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::vector<unsigned char> b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    Png png;
+    static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    if (b.size() < 24) return png;
+    png.signature = std::equal(sig, sig + 8, b.begin()) && std::string(b.begin() + 12, b.begin() + 16) == "IHDR";
+    auto be32 = [&](std::size_t k) { return long(b[k]) << 24 | long(b[k + 1]) << 16 | long(b[k + 2]) << 8 | long(b[k + 3]); };
+    png.width = be32(16), png.height = be32(20);
+    return png;
+}
+
+/// A PNG read back with Cairo; pixel() gives 0-255 RGB.
+class Image {
+public:
+    explicit Image(const fs::path& p) : s_(cairo_image_surface_create_from_png(p.c_str())) {}
+    ~Image() { cairo_surface_destroy(s_); }
+    bool ok() const { return cairo_surface_status(s_) == CAIRO_STATUS_SUCCESS; }
+    int width() const { return cairo_image_surface_get_width(s_); }
+    int height() const { return cairo_image_surface_get_height(s_); }
+    std::array<int, 3> pixel(double x, double y) const {
+        const int xi = int(std::floor(x)), yi = int(std::floor(y));
+        const unsigned char* row = cairo_image_surface_get_data(s_) + yi * cairo_image_surface_get_stride(s_);
+        const auto v = reinterpret_cast<const std::uint32_t*>(row)[xi];  // native-endian 0x(A)RGB
+        return {int(v >> 16 & 255), int(v >> 8 & 255), int(v & 255)};
+    }
+    long count(const std::array<int, 3>& c, int tolerance) const {
+        long n = 0;
+        for (int y = 0; y < height(); ++y)
+            for (int x = 0; x < width(); ++x) {
+                const auto p = pixel(x, y);
+                n += std::abs(p[0] - c[0]) <= tolerance && std::abs(p[1] - c[1]) <= tolerance &&
+                     std::abs(p[2] - c[2]) <= tolerance;
+            }
+        return n;
+    }
+
+private:
+    cairo_surface_t* s_;
+};
+
+fs::path out_dir() {
+    if (const char* env = std::getenv("ROCKDEM_PICTURE_OUT")) {
+        fs::create_directories(env);
+        return env;
+    }
+    const fs::path d = fs::temp_directory_path() / ("rockdem_picture_" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+}
+
+bool near(const std::array<int, 3>& a, const std::array<int, 3>& b, int tolerance = 3) {
+    for (int k = 0; k < 3; ++k)
+        if (std::abs(a[k] - b[k]) > tolerance) return false;
+    return true;
+}
+
+constexpr std::array<int, 3> kWhite{255, 255, 255};
+constexpr std::array<int, 3> kIntactGrey{189, 191, 196};  // picture.cpp kIntact (0.74, 0.75, 0.77)
+
+/// A 6 x 4 block of bonded discs with one broken bond (between 0 and 1), a floor plane and a tool.
+World<2> block_2d() {
+    SmallWorldParams prm;
+    prm.bond_tensile_strength = 1e6;
+    prm.bond_shear_strength = 1e6;
+    World<2> w = small_world<2>(prm);
+    const real r = 0.005;
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 6; ++x) add_ball(w, v2(2 * r * x, 2 * r * y), r);
+    w.bond_touching_pairs(1e-9);
+    for (std::size_t k = 0; k < w.contacts.size(); ++k)
+        if (w.contacts.i[k] == 0 && w.contacts.j[k] == 1) w.contacts.state[k] = 0;
+    BondBreak<2> e;
+    e.i = 0, e.j = 1;
+    e.point = v2(r, 0);
+    w.broken_bonds.push_back(e);
+    w.particles.velocity[5] = v2(0.5, 0.0);
+    w.add_plane("floor", v2(0, -r), v2(0, 1), 0);
+    w.add_polyline("tool", {v2(0.07, 0.01), v2(0.08, 0.01), v2(0.08, 0.04), v2(0.075, 0.04)}, true, 0);
+    return w;
+}
+
+}  // namespace
+
+TEST(Picture, SnapshotIsAPngWithTheParticlesDrawn) {
+    const fs::path dir = out_dir();
+    const World<2> w = block_2d();
+    const fs::path file = dir / "snapshot_bonds.png";
+    const SnapshotFrame f = write_particle_snapshot(file.string(), w, Colouring::IntactBondFraction, "Block, 2D");
+    const Png png = png_header(file);
+    ASSERT_TRUE(png.signature);
+    EXPECT_EQ(png.width, f.width);
+    EXPECT_EQ(png.height, f.height);
+    EXPECT_GE(std::max(f.width, f.height), 900);
+    EXPECT_LE(std::max(f.width, f.height), 1100);
+    Image img(file);
+    ASSERT_TRUE(img.ok());
+    // Particle 7 (x = 1, y = 1) has all its bonds: grey; particle 0 has one broken bond of three: orange.
+    const auto c7 = f.pixel(0.01, 0.01);
+    EXPECT_TRUE(near(img.pixel(c7[0], c7[1]), kIntactGrey)) << img.pixel(c7[0], c7[1])[0];
+    const auto c0 = f.pixel(0.0, 0.0);
+    const auto p0 = img.pixel(c0[0], c0[1]);
+    EXPECT_GT(p0[0], 200);                 // orange-red (one of its two bonds broken): strong red,
+    EXPECT_LT(p0[2], 80);                  // little blue
+    EXPECT_TRUE(near(img.pixel(f.width - 2, f.height - 2), kWhite));
+    EXPECT_TRUE(near(img.pixel(2, 2), kWhite));
+    // The crack mark is drawn across the contact point of 0-1, dark.
+    const auto crack = f.pixel(0.005, 0.0);
+    const auto pc = img.pixel(crack[0], crack[1]);
+    EXPECT_LT(pc[0] + pc[1] + pc[2], 150);
+    // The tool is a dark filled polygon.
+    const auto tool = f.pixel(0.0775, 0.025);
+    const auto pt = img.pixel(tool[0], tool[1]);
+    EXPECT_LT(pt[0], 120);
+    if (!std::getenv("ROCKDEM_PICTURE_OUT")) fs::remove_all(dir);
+}
+
+TEST(Picture, FragmentAndSpeedColourings) {
+    const fs::path dir = out_dir();
+    World<2> w = block_2d();
+    // Cut particle 23 (the top right corner) loose: a single-particle fragment; the rest is the largest.
+    for (std::size_t k = 0; k < w.contacts.size(); ++k)
+        if (w.contacts.j[k] == 23) w.contacts.state[k] = 0;
+    const fs::path ff = dir / "snapshot_fragments.png";
+    const SnapshotFrame f = write_particle_snapshot(ff.string(), w, Colouring::Fragment, "Fragments");
+    Image img(ff);
+    ASSERT_TRUE(img.ok());
+    const auto c7 = f.pixel(0.01, 0.01), c23 = f.pixel(0.05, 0.03);
+    EXPECT_TRUE(near(img.pixel(c7[0], c7[1]), kIntactGrey));
+    EXPECT_FALSE(near(img.pixel(c23[0], c23[1]), kIntactGrey, 20));
+
+    const fs::path fs_ = dir / "snapshot_speed.png";
+    const SnapshotFrame g = write_particle_snapshot(fs_.string(), w, Colouring::Speed, "Speed");
+    Image speed(fs_);
+    ASSERT_TRUE(speed.ok());
+    // Particle 5 is the fastest: the top of viridis (yellow); a resting one the bottom (dark purple).
+    const auto c5 = g.pixel(0.05, 0.0);
+    EXPECT_TRUE(near(speed.pixel(c5[0], c5[1]), {253, 231, 37}, 4));
+    const auto p7 = speed.pixel(c7[0], c7[1]);
+    EXPECT_TRUE(near(p7, {68, 1, 84}, 4));
+    if (!std::getenv("ROCKDEM_PICTURE_OUT")) fs::remove_all(dir);
+}
+
+TEST(Picture, ThreeDimensionalSnapshotShadesSpheres) {
+    const fs::path dir = out_dir();
+    SmallWorldParams prm;
+    prm.bond_tensile_strength = 1e6;
+    World<3> w = small_world<3>(prm);
+    const real r = 0.005;
+    for (int z = 0; z < 3; ++z)
+        for (int y = 0; y < 3; ++y)
+            for (int x = 0; x < 5; ++x) add_ball(w, v3(2 * r * x, 2 * r * y, 2 * r * z), r);
+    w.bond_touching_pairs(1e-9);
+    w.add_plane("floor", v3(0, 0, -r), v3(0, 0, 1), 0);
+    // A tool as the 3D cutting test builds it: a prism along y, its sides only (two triangles per side).
+    const std::vector<Vec2> profile{v2(-0.03, 0.0), v2(-0.01, 0.0), v2(-0.01, 0.02), v2(-0.03, 0.02)};
+    std::vector<WallPrimitive<3>> sides;
+    for (std::size_t k = 0; k < profile.size(); ++k) {
+        const Vec2 a = profile[k], b = profile[(k + 1) % profile.size()];
+        WallPrimitive<3> t1, t2;
+        t1.kind = t2.kind = PrimitiveKind::Triangle;
+        t1.vertex = {v3(a[0], -0.01, a[1]), v3(b[0], -0.01, b[1]), v3(b[0], 0.03, b[1])};
+        t2.vertex = {v3(a[0], -0.01, a[1]), v3(b[0], 0.03, b[1]), v3(a[0], 0.03, a[1])};
+        sides.push_back(t1), sides.push_back(t2);
+    }
+    Wall<3> tool;
+    tool.name = "tool";
+    w.add_wall(tool, sides);
+    const fs::path file = dir / "snapshot_3d.png";
+    const SnapshotFrame f = write_particle_snapshot(file.string(), w, Colouring::IntactBondFraction, "Spheres, 3D");
+    EXPECT_EQ(f.horizontal_axis, 0);
+    EXPECT_EQ(f.vertical_axis, 2);
+    const Png png = png_header(file);
+    ASSERT_TRUE(png.signature);
+    EXPECT_EQ(png.width, f.width);
+    Image img(file);
+    const auto c = f.pixel(0.02, 0.01);  // the centre of the middle column's sphere
+    const auto p = img.pixel(c[0], c[1]);
+    EXPECT_FALSE(near(p, kWhite, 10));
+    EXPECT_TRUE(std::abs(p[0] - p[2]) < 25);  // a grey sphere, shaded
+    EXPECT_TRUE(near(img.pixel(f.width - 2, f.height - 2), kWhite));
+    // The tool's sides are seen edge-on; their outline is chained and filled.
+    const auto t = f.pixel(-0.02, 0.01);
+    EXPECT_TRUE(near(img.pixel(t[0], t[1]), {92, 99, 115}, 4));  // picture.cpp kWallFill
+    if (!std::getenv("ROCKDEM_PICTURE_OUT")) fs::remove_all(dir);
+}
+
+TEST(Picture, CurvePlotDrawsSeriesAndReferenceLines) {
+    const fs::path dir = out_dir();
+    CurveSeries a{"DEM cutting force", {}, {}}, b{"normal force", {}, {}};
+    for (int k = 0; k <= 200; ++k) {
+        const double x = 0.25 * k;  // mm
+        a.x.push_back(x), a.y.push_back(0.55 + 0.35 * std::sin(0.4 * x) * std::sin(0.05 * x + 0.3));
+        b.x.push_back(x), b.y.push_back(0.2 + 0.1 * std::cos(0.3 * x));
+    }
+    const fs::path file = dir / "curves.png";
+    write_curve_plot(file.string(), {a, b}, "tool travel [mm]", "force [MN/m]", "Cutting force",
+                     {{"Evans (0.762 MN/m)", 0.762}});
+    const Png png = png_header(file);
+    ASSERT_TRUE(png.signature);
+    EXPECT_EQ(png.width, 900);
+    EXPECT_EQ(png.height, 600);
+    Image img(file);
+    ASSERT_TRUE(img.ok());
+    EXPECT_GT(img.count({31, 119, 180}, 12), 600);  // the first series (blue), a long line
+    EXPECT_GT(img.count({214, 39, 40}, 12), 300);   // the second (red)
+    EXPECT_GT(img.count({44, 160, 44}, 12), 300);   // the dashed reference line (green)
+    EXPECT_TRUE(near(img.pixel(2, 2), kWhite));
+    if (!std::getenv("ROCKDEM_PICTURE_OUT")) fs::remove_all(dir);
+}
+
+TEST(Picture, NiceTicksAreRound) {
+    auto expect_ticks = [](double lo, double hi, std::vector<double> want) {
+        const auto t = nice_ticks(lo, hi, 6);
+        ASSERT_EQ(t.size(), want.size()) << lo << " " << hi;
+        for (std::size_t k = 0; k < t.size(); ++k) EXPECT_NEAR(t[k], want[k], 1e-12);
+    };
+    expect_ticks(0, 1, {0, 0.2, 0.4, 0.6, 0.8, 1});
+    expect_ticks(-0.13, 0.87, {0, 0.2, 0.4, 0.6, 0.8});
+    expect_ticks(0, 47, {0, 10, 20, 30, 40});
+    expect_ticks(-3e6, 2e6, {-3e6, -2e6, -1e6, 0, 1e6, 2e6});
+    EXPECT_EQ(nice_ticks(3, 3), (std::vector<double>{3}));
+    EXPECT_FALSE(std::signbit(nice_ticks(-0.13, 0.87)[0]));  // 0, not -0
+}
