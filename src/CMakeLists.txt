@@ -4,16 +4,20 @@ add_library(rockdem_core STATIC
   core/threads.cpp
   analysis/fragments.cpp
   analysis/stress_strain.cpp
+  geometry/stl.cpp
   geometry/wall.cpp
   neighbour/cell_grid.cpp
   specimen/packing.cpp
   engine/world.cpp
   io/scenario_file.cpp
   io/output.cpp
+  io/vtk_writer.cpp
+  io/picture.cpp
   scenario/run.cpp
   scenario/lab_test.cpp
   scenario/cutting.cpp
   scenario/builtin.cpp
+  scenario/sweep.cpp
 )
 add_library(rockdem::core ALIAS rockdem_core)
 target_include_directories(rockdem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -22,4 +26,8 @@ target_link_libraries(rockdem_core PUBLIC fmt::fmt tomlplusplus::tomlplusplus nl
 if(ROCKDEM_OPENMP)
   target_link_libraries(rockdem_core PUBLIC OpenMP::OpenMP_CXX)
 endif()
+# Pictures (io/picture.cpp) are drawn with Cairo.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+target_link_libraries(rockdem_core PUBLIC PkgConfig::CAIRO)
 rockdem_set_warnings(rockdem_core)

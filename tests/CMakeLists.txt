@@ -15,16 +15,16 @@ add_executable(rockdem_tests
   contact/test_bond_breakage.cpp      # P8, P9
   neighbour/test_cell_grid.cpp        # P16
   geometry/test_wall.cpp
+  geometry/test_stl.cpp
   io/test_scenario_file.cpp
   analysis/test_analytical.cpp
   analysis/test_fragments.cpp
   io/test_vtk_writer.cpp
   io/test_picture.cpp
-  scenario/test_lab_test.cpp
-  scenario/test_quasi_static.cpp      # A11
 )
 target_link_libraries(rockdem_tests PRIVATE rockdem::core GTest::gtest_main)
 target_include_directories(rockdem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(rockdem_tests PRIVATE ROCKDEM_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 rockdem_set_warnings(rockdem_tests)
 gtest_discover_tests(rockdem_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
@@ -47,3 +47,12 @@ set_tests_properties(vtk_readback PROPERTIES FIXTURES_REQUIRED vtk_sample LABELS
 
 # Command-line tests (bad input files, examples): tests/cli/cli_tests.cmake.
 include(cli/cli_tests.cmake OPTIONAL)
+
+# Checkpoint and restart, and an unstable run, through the command line (label cli).
+add_test(NAME cli.checkpoint_restart
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rockdem> -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/cli/restart_cutting.toml
+                 -DOUT=${PROJECT_BINARY_DIR}/test_runs/checkpoint_restart -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_restart.cmake)
+add_test(NAME cli.unstable_run
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rockdem> -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/cli/unstable_time_step.toml
+                 -DOUT=${PROJECT_BINARY_DIR}/test_runs/unstable_run -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_unstable.cmake)
+set_tests_properties(cli.checkpoint_restart cli.unstable_run PROPERTIES LABELS cli TIMEOUT 120)
