@@ -11,13 +11,16 @@ add_library(rockdem_core STATIC
   engine/world.cpp
   io/scenario_file.cpp
   io/output.cpp
+  io/checkpoint.cpp
   io/vtk_writer.cpp
   io/picture.cpp
   scenario/run.cpp
   scenario/lab_test.cpp
   scenario/cutting.cpp
   scenario/builtin.cpp
+  scenario/calibration.cpp
   scenario/sweep.cpp
+  scenario/pictures.cpp
 )
 add_library(rockdem::core ALIAS rockdem_core)
 target_include_directories(rockdem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -17,13 +17,20 @@ add_executable(rockdem_tests
   geometry/test_wall.cpp
   geometry/test_stl.cpp
   io/test_scenario_file.cpp
+  io/test_checkpoint.cpp
+  io/test_fuzz_scenarios.cpp
   analysis/test_analytical.cpp
   analysis/test_fragments.cpp
   io/test_vtk_writer.cpp
   io/test_picture.cpp
+  scenario/test_lab_test.cpp
+  scenario/test_quasi_static.cpp      # A11
+  scenario/test_calibration.cpp
+  scenario/test_unstable_run.cpp
 )
 target_link_libraries(rockdem_tests PRIVATE rockdem::core GTest::gtest_main)
 target_include_directories(rockdem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# io/test_fuzz_scenarios.cpp mutates the examples.
 target_compile_definitions(rockdem_tests PRIVATE ROCKDEM_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 rockdem_set_warnings(rockdem_tests)
 gtest_discover_tests(rockdem_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

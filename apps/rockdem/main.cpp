@@ -1,4 +1,5 @@
-// rockdem: the command line. Errors become exit codes here only: 2 for bad input, 1 for a failed run.
+// rockdem: the command line. Errors become exit codes here only: 2 for bad input, 1 for a failed run
+// (3: `rockdem calibrate` did not reach its targets).
 #include <unistd.h>
 
 #include <atomic>
@@ -7,6 +8,7 @@
 #include <sstream>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -19,6 +21,7 @@
 #include "core/threads.hpp"
 #include "io/scenario_file.hpp"
 #include "scenario/builtin.hpp"
+#include "scenario/calibration.hpp"
 #include "scenario/run.hpp"
 #include "scenario/sweep.hpp"
 
@@ -93,6 +96,14 @@ int main(int argc, char** argv) {
     run->add_option("--out", out_dir, "Output folder (default runs/<scenario name>)");
     run->add_option("--set", overrides, "Override a key: section.key=value (TOML value), repeatable");
     run->add_flag("--quiet", quiet, "No progress output");
+    long checkpoint_every = -1;
+    std::string restart_file;
+    run->add_option("--checkpoint-every", checkpoint_every,
+                    "Write the full state to OUT/checkpoint.bin every N steps (default: simulation.checkpoint_interval; 0: never)")
+        ->check(CLI::NonNegativeNumber);
+    run->add_option("--restart", restart_file,
+                    "Continue from a checkpoint written by --checkpoint-every for the same scenario (default --out: the "
+                    "checkpoint's folder)");
 
     // rockdem formula evans|nishimatsu: the analytical cutting forces, Eqs. (1) and (2).
     auto* formula = app.add_subcommand("formula", "Analytical cutting force: Evans (1) or Nishimatsu (2), SI units, angles in degrees");
@@ -118,6 +129,28 @@ int main(int argc, char** argv) {
         f->add_option("--rake", rake, "rake angle alpha [deg]")->required()->check(CLI::Range(-89.0, 89.0));
         f->add_flag("--json", as_json, "print a JSON object whose 'force' key holds the force [N]");
     }
+
+    // rockdem calibrate: find the micro-parameters from macro targets by simulated lab tests (scenario/calibration.hpp).
+    auto* calibrate = app.add_subcommand("calibrate", "Find the rock's micro-parameters (k_n, k_t/k_n, R_n, R_t/R_n) that give target E, sigma_c, sigma_t (and nu) in simulated lab tests");
+    std::string cal_scenario, cal_out = "runs/calibration", cal_tensile = "direct";
+    double cal_e = 0, cal_sc = 0, cal_st = 0, cal_nu = -2, cal_tol = 0.05;
+    int cal_seeds = 3, cal_dim = 0, cal_iter = 10, cal_threads = 1;
+    bool cal_quiet = false;
+    calibrate->add_option("scenario", cal_scenario, "Starting scenario: a file with [specimen], [[materials]], [[interactions]] (default: built-in paper-compression in 2D, a 20 mm box of spheres in 3D)");
+    calibrate->add_option("--youngs-modulus", cal_e, "target E [Pa]")->required()->check(CLI::PositiveNumber);
+    calibrate->add_option("--compressive-strength", cal_sc, "target sigma_c [Pa]")->required()->check(CLI::PositiveNumber);
+    calibrate->add_option("--tensile-strength", cal_st, "target sigma_t [Pa]")->required()->check(CLI::PositiveNumber);
+    calibrate->add_option("--poisson-ratio", cal_nu, "target nu (optional; without it k_t/k_n keeps its starting value)")->check(CLI::Range(-0.99, 0.99));
+    calibrate->add_option("--tensile-test", cal_tensile, "test giving sigma_t: direct (default, as the paper) or brazilian (2D)")->check(CLI::IsMember({"direct", "brazilian"}));
+    calibrate->add_option("--seeds", cal_seeds, "specimen seeds the result is verified on (default 3)")->check(CLI::Range(1, 100));
+    int cal_fit_seeds = 1;
+    calibrate->add_option("--calibration-seeds", cal_fit_seeds, "specimens each iteration runs on, fitting their mean (default 1: the first seed)")->check(CLI::Range(1, 100));
+    calibrate->add_option("--dimension", cal_dim, "2 or 3 (default: the scenario's; 2 without one)")->check(CLI::IsMember({2, 3}));
+    calibrate->add_option("--tolerance", cal_tol, "relative tolerance on every target (default 0.05)")->check(CLI::Range(0.001, 0.5));
+    calibrate->add_option("--max-iterations", cal_iter, "iterations before giving up (default 10)")->check(CLI::Range(1, 100));
+    calibrate->add_option("--threads", cal_threads, "OpenMP threads of each simulated test (default 1)")->check(CLI::Range(1, 1024));
+    calibrate->add_option("--out", cal_out, "Output folder: calibrated_rock.toml, calibration.json, trials/ (default runs/calibration)");
+    calibrate->add_flag("--quiet", cal_quiet, "No line per trial");
 
     try {
         app.parse(argc, argv);
@@ -192,6 +225,48 @@ int main(int argc, char** argv) {
             std::cout << fmt::format("{} runs; table in {}/sweep.csv\n", table.size(), sweep_out);
             return 0;
         }
+        if (calibrate->parsed()) {
+            rockdem::CalibrationTargets targets;
+            targets.youngs_modulus = cal_e;
+            targets.compressive_strength = cal_sc;
+            targets.tensile_strength = cal_st;
+            if (cal_nu > -2) targets.poisson_ratio = cal_nu;
+            rockdem::CalibrationOptions copt;
+            if (!cal_scenario.empty()) {
+                if (const auto* b = rockdem::find_builtin_scenario(cal_scenario); b && !std::ifstream(cal_scenario)) {
+                    copt.scenario_text = b->text;
+                } else {
+                    std::ifstream in(cal_scenario);
+                    if (!in) throw rockdem::InputError(cal_scenario, "", "cannot open the scenario file");
+                    std::stringstream ss;
+                    ss << in.rdbuf();
+                    copt.scenario_text = ss.str();
+                    copt.scenario_file = cal_scenario;
+                }
+            }
+            copt.dimension = cal_dim;
+            copt.seeds = cal_seeds;
+            copt.calibration_seeds = cal_fit_seeds;
+            copt.tensile_test = cal_tensile == "brazilian" ? rockdem::TensileTestKind::Brazilian : rockdem::TensileTestKind::Direct;
+            copt.tolerance = cal_tol;
+            copt.max_iterations = cal_iter;
+            copt.threads = cal_threads;
+            copt.out_dir = cal_out;
+            if (!cal_quiet) copt.log = [](const std::string& line) { std::cerr << line << std::endl; };
+            const auto r = rockdem::calibrate(targets, copt);
+            const auto& p = r.parameters;
+            std::cout << fmt::format("calibration {}: {}\n", rockdem::status_name(r.status), r.message);
+            std::cout << fmt::format("  k_n = {:.5g}, k_t = {:.5g} (k_t/k_n = {:.4g}), R_n = {:.5g}, R_t = {:.5g} (R_t/R_n = {:.4g}), mu = {:.4g}\n",
+                                     p.normal_stiffness, p.shear_stiffness(), p.stiffness_ratio, p.tensile_strength, p.shear_strength(),
+                                     p.strength_ratio, p.friction);
+            std::cout << fmt::format("  over {} seeds (mean +- sd): E = {:.4g} +- {:.2g} GPa, nu = {:.3f} +- {:.3f}, sigma_c = {:.4g} +- {:.2g} MPa, sigma_t = {:.4g} +- {:.2g} MPa\n",
+                                     r.per_seed.size(), r.mean.youngs_modulus / 1e9, r.spread.youngs_modulus / 1e9, r.mean.poisson_ratio,
+                                     r.spread.poisson_ratio, r.mean.compressive_strength / 1e6, r.spread.compressive_strength / 1e6,
+                                     r.mean.tensile_strength / 1e6, r.spread.tensile_strength / 1e6);
+            std::cout << fmt::format("  {} iterations, {} simulated tests, {:.0f} s; {}/calibrated_rock.toml, {}/calibration.json\n",
+                                     r.iterations, r.simulated_tests, r.seconds, cal_out, cal_out);
+            return r.status == rockdem::CalibrationStatus::Converged ? 0 : 3;
+        }
         if (list->parsed()) {
             for (const auto& b : rockdem::builtin_scenarios()) std::cout << fmt::format("{:<20} {}\n", b.name, b.description);
             return 0;
@@ -213,7 +288,13 @@ int main(int argc, char** argv) {
             if (threads > 0) rockdem::set_thread_count(threads);
             rockdem::RunOptions opt;
             opt.out_dir = out_dir.empty() ? "runs/" + sc.name : out_dir;
+            if (!restart_file.empty() && out_dir.empty()) {
+                const std::string folder = std::filesystem::path(restart_file).parent_path().string();
+                opt.out_dir = folder.empty() ? "." : folder;
+            }
             opt.quiet = quiet;
+            opt.checkpoint_every = checkpoint_every;
+            opt.restart_file = restart_file;
             std::signal(SIGINT, on_interrupt);
             opt.stop_requested = [] { return g_stop.load(); };
             if (!quiet) opt.progress = ProgressReporter(isatty(STDERR_FILENO) != 0);

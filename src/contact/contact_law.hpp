@@ -84,36 +84,46 @@ inline ContactResponse<D> frictional_contact(const ContactParams& p, const Conta
 /// frictional contact in the same step. bond_length is d0, the centre distance at installation, so that
 /// the normal spring of a bond is unstressed when it is made: u_n = |x_j - x_i| - d0.
 template <int D>
-inline ContactResponse<D> elastic_brittle_contact(const ContactParams& p, const ContactGeometry<D>& g,
-                                                  real bond_length, Vec<D>& shear_displacement, std::uint8_t& state) {
-    shear_displacement = rotate_into_contact_plane(shear_displacement, g.normal);
-    if (state & kFresh)
-        state &= std::uint8_t(~kFresh);
+[[gnu::always_inline]] inline ContactResponse<D> elastic_brittle_contact(const ContactParams& p,
+                                                                         const ContactGeometry<D>& g, real bond_length,
+                                                                         Vec<D>& shear_displacement,
+                                                                         std::uint8_t& state) {
+    // Local copies of the pair's history, written back once at the end: through the references the compiler
+    // has to store u_t and load it again between the steps below (they might alias p and g), and loading two
+    // 8-byte stores as one 16-byte vector misses store-to-load forwarding. Same operations, same bits.
+    // Always inlined into the pair loop, so that the response does not go through memory either.
+    Vec<D> u = rotate_into_contact_plane(shear_displacement, g.normal);
+    std::uint8_t s = state;
+    if (s & kFresh)
+        s &= std::uint8_t(~kFresh);
     else
-        shear_displacement += g.tangential_increment;
+        u += g.tangential_increment;
 
-    if (state & kBonded) {
+    ContactResponse<D> r;
+    if (s & kBonded) {
         const real normal_force = p.normal_stiffness * (g.distance - bond_length);  // Eq. (13)
-        const Vec<D> shear = p.shear_stiffness * shear_displacement;                 // Eq. (13)
+        const Vec<D> shear = p.shear_stiffness * u;                                  // Eq. (13)
         const real shear_magnitude = norm(shear);
         const bool tensile_break = normal_force > p.bond_tensile_strength;  // Eq. (14)
         const bool shear_break = shear_magnitude > p.bond_shear_strength;   // Eq. (14)
         if (!tensile_break && !shear_break) {
-            ContactResponse<D> r;
-            state |= kTouching;
+            s |= kTouching;
             r.normal_force = normal_force;
             r.force_on_i = normal_force * g.normal + shear;
             r.energy = spring_energy(p, normal_force, shear);
-            return r;
+        } else {
+            s &= std::uint8_t(~kBonded);
+            r = frictional_contact(p, g, u, s);
+            r.broke = tensile_break ? (shear_break ? BreakMode::TensileAndShear : BreakMode::Tensile) : BreakMode::Shear;
+            r.normal_force_at_break = normal_force;
+            r.shear_force_at_break = shear_magnitude;
         }
-        state &= std::uint8_t(~kBonded);
-        ContactResponse<D> r = frictional_contact(p, g, shear_displacement, state);
-        r.broke = tensile_break ? (shear_break ? BreakMode::TensileAndShear : BreakMode::Tensile) : BreakMode::Shear;
-        r.normal_force_at_break = normal_force;
-        r.shear_force_at_break = shear_magnitude;
-        return r;
+    } else {
+        r = frictional_contact(p, g, u, s);
     }
-    return frictional_contact(p, g, shear_displacement, state);
+    shear_displacement = u;
+    state = s;
+    return r;
 }
 
 inline const char* break_mode_name(BreakMode m) {

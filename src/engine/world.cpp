@@ -156,15 +156,33 @@ long World<D>::bond_touching_pairs(real gap_tolerance) {
     std::vector<std::pair<Index, Index>> pairs;
     CellGrid<D> grid;
     grid.find_pairs(particles.position, particles.radius, gap_tolerance, pairs);
+    // The grid's pairs come sorted by (i, j), like the contact list: merge them into it in one pass, doing
+    // for each what add_bond does (add_bond copies the whole list per new bond: quadratic in the bonds).
+    ContactList<D> merged;
+    std::size_t k = 0;
     long made = 0;
+    auto before = [](Index i1, Index j1, Index i2, Index j2) { return i1 < i2 || (i1 == i2 && j1 < j2); };
     for (auto [a, b] : pairs) {
         const ContactParams& p = interactions.get(particles.material[a], particles.material[b]);
         if (!p.defined || (p.bond_tensile_strength <= 0 && p.bond_shear_strength <= 0)) continue;
         const real gap = norm(particles.position[b] - particles.position[a]) - particles.radius[a] - particles.radius[b];
         if (gap > gap_tolerance) continue;
-        add_bond(a, b);
+        while (k < contacts.size() && before(contacts.i[k], contacts.j[k], a, b)) merged.push_back_copy(contacts, k++);
+        if (k < contacts.size() && contacts.i[k] == a && contacts.j[k] == b) {
+            merged.push_back_copy(contacts, k++);
+            merged.state.back() |= kBonded | kFresh;
+        } else {
+            merged.push_back(a, b, interactions.pair_index(particles.material[a], particles.material[b]));
+            merged.state.back() = kBonded | kFresh;
+        }
+        merged.bond_length.back() = norm(particles.position[b] - particles.position[a]);
+        merged.shear_displacement.back() = Vec<D>{};
         ++made;
     }
+    if (made == 0) return 0;
+    while (k < contacts.size()) merged.push_back_copy(contacts, k++);
+    contacts = std::move(merged);
+    prepared_ = false;
     return made;
 }
 
@@ -399,7 +417,7 @@ void World<D>::update_neighbour_list(bool force_rebuild) {
     }
 
     // Particle-wall pairs: every primitive within reach, again keeping history.
-    scratch_.clear();
+    wall_scratch_.clear();
     {
         std::size_t b = 0;
         const auto& old = wall_contacts;
@@ -418,13 +436,13 @@ void World<D>::update_neighbour_list(bool force_rebuild) {
                 if (distance >= particles.radius[p] + skin_) continue;
                 while (b < old.size() && (old.i[b] < p || (old.i[b] == p && old.j[b] < q))) ++b;
                 if (b < old.size() && old.i[b] == p && old.j[b] == q)
-                    scratch_.push_back_copy(old, b);
+                    wall_scratch_.push_back_copy(old, b);
                 else
-                    scratch_.push_back(p, q,
-                                       interactions.pair_index(particles.material[p], walls[pr.wall].material));
+                    wall_scratch_.push_back(p, q,
+                                            interactions.pair_index(particles.material[p], walls[pr.wall].material));
             }
         }
-        std::swap(wall_contacts, scratch_);
+        std::swap(wall_contacts, wall_scratch_);
     }
 
     position_at_build_ = particles.position;
@@ -462,8 +480,9 @@ void World<D>::check_time_step_after_rebuild() {
     if (settings.auto_time_step) {
         const real wanted = settings.time_step_safety * estimate;
         if (wanted < dt_) {
-            notices.push_back(fmt::format("step {}: time step reduced from {:.4g} s to {:.4g} s (more contacts)",
-                                          step_, dt_, wanted));
+            if (wanted < 0.99 * dt_)  // tell of a real change, not of every rounding-level one
+                notices.push_back(fmt::format("step {}: time step reduced from {:.4g} s to {:.4g} s (more contacts)",
+                                              step_, dt_, wanted));
             dt_ = wanted;
         }
     } else if (dt_ > estimate && !settings.allow_unstable_time_step) {

@@ -55,6 +55,9 @@ struct BondBreak {
 };
 
 template <int D>
+struct CheckpointAccess;  // io/checkpoint.cpp: saves and restores the private state below
+
+template <int D>
 class World {
 public:
     WorldSettings<D> settings;
@@ -114,6 +117,7 @@ public:
     long neighbour_rebuilds() const { return rebuilds_; }
 
 private:
+    friend struct CheckpointAccess<D>;
     void begin_step();
     void update_neighbour_list(bool force_rebuild = false);
     void compute_contact_forces();
@@ -138,7 +142,8 @@ private:
     long rebuilds_ = 0;
     CellGrid<D> grid_;
     std::vector<std::pair<Index, Index>> candidate_pairs_;
-    ContactList<D> scratch_;
+    ContactList<D> scratch_;       ///< the particle-pair list being rebuilt (afterwards: the previous one)
+    ContactList<D> wall_scratch_;  ///< the same for the wall pairs, so that each keeps a buffer of its own size
     std::vector<Vec<D>> position_at_build_;
     std::vector<std::array<Vec<D>, 3>> primitive_at_build_;
     // CSR adjacency: for particle p, entries [adjacency_start_[p], adjacency_start_[p+1]) of adjacency_:

@@ -24,6 +24,10 @@ namespace rockdem {
 namespace {
 
 constexpr real kInf = std::numeric_limits<real>::infinity();
+/// Sanity limit on every coordinate, length, size and velocity component read [m, m/s]: far beyond any rock
+/// specimen, and small enough that differences and squares of positions cannot overflow (the neighbour grid
+/// spans the bounding box of the particles).
+constexpr real kMaxMagnitude = 1e9;
 
 /// Allowed interval of a number, with its unit for the message.
 struct Range {
@@ -155,6 +159,8 @@ public:
         for (int k = 0; k < D; ++k) {
             std::optional<double> x = (*a)[std::size_t(k)].value<double>();
             if (!x || (*a)[std::size_t(k)].is_boolean() || !std::isfinite(*x)) fail(key, "components must be finite numbers");
+            if (std::abs(*x) > kMaxMagnitude)
+                fail(key, fmt::format("component {:g} is beyond the sanity limit of {:g} (m or m/s)", *x, kMaxMagnitude));
             v[k] = *x;
         }
         return v;
@@ -384,6 +390,8 @@ std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
         if (has_steps) sc.control.steps = s.integer("steps", 0, 4'000'000'000L);
         sc.control.output_interval = s.integer("output_interval", 1, 1'000'000'000L, 100);
         sc.control.threads = int(s.integer("threads", 0, 1024, 0));
+        sc.control.checkpoint_interval = s.integer("checkpoint_interval", 0, 4'000'000'000L, 0);
+        sc.control.domain_limit = s.number("domain_limit", non_negative("m"), 0.0);
         w.settings.gravity = s.vector<D>("gravity", Vec<D>{});
         const toml::node* dt = s.node("time_step");
         if (!dt || (dt->is_string() && *dt->value<std::string>() == "auto")) {
@@ -612,10 +620,10 @@ void read_specimen(TableReader& root, World<D>& w, Scenario& sc,
                 try {
                     std::size_t used = 0;
                     const real v = std::stod(cells[std::size_t(col)], &used);
-                    if (!std::isfinite(v)) throw std::invalid_argument("not finite");
+                    if (!std::isfinite(v) || std::abs(v) > kMaxMagnitude) throw std::invalid_argument("not finite");
                     return v;
                 } catch (const std::exception&) {
-                    throw InputError(path, "", fmt::format("row {}: '{}' is not a number ({})", row, cells[std::size_t(col)], columns[std::size_t(col)]), int(row));
+                    throw InputError(path, "", fmt::format("row {}: '{}' is not a finite number of magnitude at most {:g} ({})", row, cells[std::size_t(col)], kMaxMagnitude, columns[std::size_t(col)]), int(row));
                 }
             };
             Vec<D> x;
@@ -645,7 +653,8 @@ void read_specimen(TableReader& root, World<D>& w, Scenario& sc,
         std::vector<real> size;
         for (auto& e : *sn->as_array()) {
             const std::optional<double> v = e.value<double>();
-            if (!v || !(*v > 0)) r.fail("size", "entries must be numbers > 0 (m)");
+            if (!v || e.is_boolean() || !(*v > 0) || !(*v <= kMaxMagnitude))
+                r.fail("size", fmt::format("entries must be numbers in (0, {:g}] (m)", kMaxMagnitude));
             size.push_back(*v);
         }
         const std::size_t wanted = spec.shape == SpecimenShape::Box ? std::size_t(D) : std::size_t(D - 1);

@@ -20,6 +20,10 @@ struct RunControl {
     /// An experiment without steps or duration runs until its stop rule, or this simulated time [s].
     long output_interval = 100;  ///< steps between rows of history.csv
     int threads = 0;             ///< OpenMP threads; 0: the default (all cores)
+    long checkpoint_interval = 0;  ///< steps between checkpoints (OUT/checkpoint.bin); 0: none
+    /// A particle farther than this from the centre of the initial specimen stops the run [m]; 0: 100 x the
+    /// diagonal of the specimen's bounding box.
+    real domain_limit = 0;
 };
 
 struct Scenario {

@@ -12,6 +12,7 @@
 #include "analysis/analytical.hpp"
 #include "analysis/fragments.hpp"
 #include "core/error.hpp"
+#include "scenario/pictures.hpp"
 
 namespace rockdem {
 
@@ -358,12 +359,59 @@ std::string CuttingTest<D>::result_table(const World<D>& world) const {
 }
 
 template <int D>
-void CuttingTest<D>::write_files(const World<D>&, const std::string& dir) const {
+void CuttingTest<D>::write_files(const World<D>& world, const std::string& dir) const {
+    real nishimatsu = 0, nishimatsu16 = 0;
+    try {
+        nishimatsu = nishimatsu_force(internal_friction_angle_paper(spec_.rock_compressive_strength, spec_.rock_tensile_strength));
+        nishimatsu16 = nishimatsu_force(degrees_to_radians(16.0));
+    } catch (const InputError&) {
+    }
+    write_cutting_pictures<D>(dir, world, time_, cutting_force_, normal_force_, evans_force(), nishimatsu, nishimatsu16);
     std::ofstream out(dir + "/chips.csv");
     out << "time [s],tool_travel [m],particles,area [" << (D == 2 ? "m^2" : "m^3") << "],peak_cutting_force_before ["
         << (D == 2 ? "N/m" : "N") << "]\n";
     for (const auto& c : chips_)
         out << fmt::format("{:.9g},{:.9g},{},{:.9g},{:.9g}\n", c.time, c.tool_travel, c.particles, c.area, c.cutting_force_peak);
+}
+
+template <int D>
+void CuttingTest<D>::save(CheckpointWriter& out) const {
+    out.tag("CUTT");
+    out.value(tool_);
+    out.array(outline_), out.array(support_), out.array(detached_at_), out.array(chips_);
+    out.value(front_), out.value(top_), out.value(far_), out.value(width_);
+    out.value(travel_to_contact_), out.value(travel_end_), out.value<std::int64_t>(bonds_initial_);
+    out.array(time_), out.array(travel_), out.array(cutting_force_), out.array(normal_force_);
+    out.value(peak_since_chip_), out.value(cutting_), out.value(normal_), out.value(travel_now_), out.value(work_);
+    out.flag(finished_);
+}
+
+template <int D>
+void CuttingTest<D>::load(CheckpointReader& in, const World<D>& world) {
+    in.tag("CUTT");
+    const auto tool = in.value<Index>();
+    if (tool != tool_ || tool < 0 || tool >= Index(world.walls.size())) in.fail("cutting test: the tool does not match the scenario");
+    const std::uint64_t n = std::uint64_t(world.particles.size());
+    auto outline = in.array<Vec<D>>("tool outline");
+    auto support = in.array<std::uint8_t>("supports", n);
+    auto detached = in.array<real>("detachment times", n);
+    auto chips = in.array<ChipEvent>("chips");
+    real front, top, far, width, to_contact, end;
+    in.value(front), in.value(top), in.value(far), in.value(width), in.value(to_contact), in.value(end);
+    const long bonds_initial = long(in.value<std::int64_t>());
+    auto time = in.array<real>("force history");
+    const std::uint64_t steps = time.size();
+    auto travel = in.array<real>("force history", steps), cutting = in.array<real>("force history", steps);
+    auto normal = in.array<real>("force history", steps);
+    real peak, cutting_now, normal_now, travel_now, work;
+    in.value(peak), in.value(cutting_now), in.value(normal_now), in.value(travel_now), in.value(work);
+    const bool finished = in.flag();
+    outline_ = std::move(outline), support_ = std::move(support), detached_at_ = std::move(detached), chips_ = std::move(chips);
+    front_ = front, top_ = top, far_ = far, width_ = width, travel_to_contact_ = to_contact, travel_end_ = end;
+    bonds_initial_ = bonds_initial;
+    time_ = std::move(time), travel_ = std::move(travel), cutting_force_ = std::move(cutting), normal_force_ = std::move(normal);
+    peak_since_chip_ = peak, cutting_ = cutting_now, normal_ = normal_now, travel_now_ = travel_now, work_ = work;
+    finished_ = finished;
 }
 
 template class CuttingTest<2>;

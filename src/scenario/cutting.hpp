@@ -57,6 +57,8 @@ public:
     nlohmann::json results(const World<D>& world) const override;
     std::string result_table(const World<D>& world) const override;
     void write_files(const World<D>& world, const std::string& dir) const override;
+    void save(CheckpointWriter& out) const override;
+    void load(CheckpointReader& in, const World<D>& world) override;
 
     const std::vector<ChipEvent>& chips() const { return chips_; }
     const std::vector<Vec<D>>& tool_outline() const { return outline_; }

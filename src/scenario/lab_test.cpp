@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "scenario/pictures.hpp"
 
 namespace rockdem {
 
@@ -167,7 +168,10 @@ void LabTest<D>::after_step(const World<D>& world) {
     platen_mismatch_.push_back(std::abs(force) > 0 ? std::abs(f_top - f_bottom) / std::abs(force) : 0.0);
     last_ = pt;
     peak_ = std::max(peak_, pt.stress);
-    if ((peak_ > 0 && pt.stress < spec_.stop_fraction * peak_ && curve_.size() > 10) || pt.axial_strain > spec_.max_strain)
+    // A drop counts as failure only after the speed ramp and once bonds have broken: while the platens seat
+    // on a small specimen the force can rise and fall with no damage, and stopping there reads a false peak.
+    const bool failing = world.time() > ramp_ && world.broken_bond_count() > 0;
+    if ((failing && peak_ > 0 && pt.stress < spec_.stop_fraction * peak_ && curve_.size() > 10) || pt.axial_strain > spec_.max_strain)
         finished_ = true;
 }
 
@@ -215,12 +219,16 @@ nlohmann::json LabTest<D>::results(const World<D>& world) const {
         j["tensile_strength"] = r.peak_stress;
     }
     if (!platen_mismatch_.empty() && r.peak_index < platen_mismatch_.size()) {
-        // Quasi-static indicator: the two platens' forces agree (A11) at half the peak.
-        real mismatch = 0;
+        // Quasi-static indicator: the two platens' forces agree (A11) at half the peak: the mean of
+        // |F_top - F_bottom| / F over the pre-peak steps between 40% and 60% of the peak. The largest single
+        // step is reported beside it; a bond break sends a short wave through the specimen at any speed.
+        real mismatch = 0, largest = 0;
+        std::size_t count = 0;
         for (std::size_t k = 0; k <= r.peak_index; ++k)
             if (curve_[k].stress >= 0.4 * r.peak_stress && curve_[k].stress <= 0.6 * r.peak_stress)
-                mismatch = std::max(mismatch, platen_mismatch_[k]);
-        j["platen_force_mismatch_at_half_peak"] = mismatch;
+                mismatch += platen_mismatch_[k], largest = std::max(largest, platen_mismatch_[k]), ++count;
+        j["platen_force_mismatch_at_half_peak"] = count > 0 ? mismatch / real(count) : 0.0;
+        j["platen_force_mismatch_at_half_peak_max"] = largest;
     }
     return j;
 }
@@ -242,6 +250,56 @@ std::string LabTest<D>::result_table(const World<D>& world) const {
     }
     s += fmt::format("  platen/grip speed           {:10.4g} m/s each\n", spec_.loading_speed);
     return s;
+}
+
+template <int D>
+void LabTest<D>::save(CheckpointWriter& out) const {
+    out.tag("LABT");
+    out.value<std::int32_t>(axis_), out.value(bottom_), out.value(top_);
+    out.array(bottom_grip_), out.array(top_grip_), out.array(left_side_), out.array(right_side_);
+    out.value(length0_), out.value(width0_), out.value(area_), out.value(diameter_), out.value(ramp_);
+    out.value<std::int64_t>(bonds_initial_);
+    out.array(curve_), out.array(platen_mismatch_);
+    out.value(peak_), out.flag(finished_), out.value(last_);
+}
+
+template <int D>
+void LabTest<D>::load(CheckpointReader& in, const World<D>& world) {
+    in.tag("LABT");
+    const auto axis = in.value<std::int32_t>();
+    const auto bottom = in.value<Index>(), top = in.value<Index>();
+    auto bottom_grip = in.array<Index>("bottom grip"), top_grip = in.array<Index>("top grip");
+    auto left = in.array<Index>("left side"), right = in.array<Index>("right side");
+    const Index n = world.particles.size(), walls = Index(world.walls.size());
+    for (const auto* group : {&bottom_grip, &top_grip, &left, &right})
+        for (Index i : *group)
+            if (i < 0 || i >= n) in.fail("laboratory test: a particle index is out of range");
+    const bool platens = spec_.kind != LabTestKind::DirectTension;
+    if (axis != axis_ || (platens && (bottom < 0 || bottom >= walls || top < 0 || top >= walls)))
+        in.fail("laboratory test: the loading axis or a platen does not match the scenario");
+    real length0, width0, area, diameter, ramp;
+    in.value(length0), in.value(width0), in.value(area), in.value(diameter), in.value(ramp);
+    const long bonds_initial = long(in.value<std::int64_t>());
+    auto curve = in.array<CurvePoint>("stress-strain curve");
+    auto mismatch = in.array<real>("platen mismatch", curve.size());
+    const real peak = in.value<real>();
+    const bool finished = in.flag();
+    const CurvePoint last = in.value<CurvePoint>();
+    bottom_ = bottom, top_ = top;
+    bottom_grip_ = std::move(bottom_grip), top_grip_ = std::move(top_grip);
+    left_side_ = std::move(left), right_side_ = std::move(right);
+    length0_ = length0, width0_ = width0, area_ = area, diameter_ = diameter, ramp_ = ramp;
+    bonds_initial_ = bonds_initial;
+    curve_ = std::move(curve), platen_mismatch_ = std::move(mismatch);
+    peak_ = peak, finished_ = finished, last_ = last;
+}
+
+template <int D>
+void LabTest<D>::write_files(const World<D>& world, const std::string& dir) const {
+    std::vector<double> strain, stress;
+    for (const auto& p : curve_) strain.push_back(p.axial_strain), stress.push_back(p.stress);
+    const CurveReading r = reading();
+    write_lab_test_pictures<D>(dir, world, type(), strain, stress, spec_.kind == LabTestKind::Brazilian ? 0.0 : r.youngs_modulus);
 }
 
 template class LabTest<2>;

@@ -41,6 +41,10 @@ public:
     std::vector<real> history_values() const override;
     nlohmann::json results(const World<D>& world) const override;
     std::string result_table(const World<D>& world) const override;
+    /// failure_mode.png and stress_strain.png.
+    void write_files(const World<D>& world, const std::string& dir) const override;
+    void save(CheckpointWriter& out) const override;
+    void load(CheckpointReader& in, const World<D>& world) override;
 
     const std::vector<CurvePoint>& curve() const { return curve_; }
     CurveReading reading() const;

@@ -3,12 +3,15 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <cstdlib>
 #include <fstream>
+#include <limits>
 
 #include <fmt/format.h>
 
 #include "core/error.hpp"
 #include "core/threads.hpp"
+#include "io/checkpoint.hpp"
 #include "io/output.hpp"
 
 namespace rockdem {
@@ -22,40 +25,215 @@ nlohmann::json vec_json(const Vec<D>& v) {
     return a;
 }
 
+/// The checks that stop a run that has gone unstable, every kCheckEvery steps (the world itself stops on
+/// a non-finite position, every step): an energy blow-up, and a particle leaving the domain.
+template <int D>
+class StabilityMonitor {
+public:
+    static constexpr long kCheckEvery = 100;
+    static constexpr long kEarlySteps = 1000;
+    static constexpr real kGrowth = 1e6;   ///< over the largest kinetic energy of the first kEarlySteps steps
+    static constexpr real kSupply = 1e3;   ///< over the energy put in so far
+
+    StabilityMonitor(const World<D>& w, real domain_limit) {
+        const auto& p = w.particles;
+        Vec<D> lo, hi;
+        for (int k = 0; k < D; ++k) lo[k] = std::numeric_limits<real>::max(), hi[k] = -lo[k];
+        real r_min = std::numeric_limits<real>::max();
+        for (Index i = 0; i < p.size(); ++i) {
+            for (int k = 0; k < D; ++k)
+                lo[k] = std::min(lo[k], p.initial_position[i][k] - p.radius[i]),
+                hi[k] = std::max(hi[k], p.initial_position[i][k] + p.radius[i]);
+            r_min = std::min(r_min, p.radius[i]);
+            if (p.constraint[i] == Constraint::PrescribedVelocity) kinematic_.push_back(i);
+        }
+        centre_ = 0.5 * (lo + hi);
+        limit_ = domain_limit > 0 ? domain_limit : 100.0 * norm(hi - lo);
+        for (int a = 0; a < w.interactions.material_count(); ++a)
+            for (int b = 0; b < w.interactions.material_count(); ++b)
+                if (w.interactions.get(a, b).defined)
+                    stiffness_ = std::max({stiffness_, w.interactions.get(a, b).normal_stiffness,
+                                           w.interactions.get(a, b).shear_stiffness});
+        estimate_ = w.critical_time_step();
+        // An energy scale for a world at rest: every particle in a contact compressed by 1% of the smallest radius.
+        floor_ = real(p.size()) * 0.5 * stiffness_ * (0.01 * r_min) * (0.01 * r_min);
+    }
+
+    /// The state at the start of a run (not of a restart: that comes from the checkpoint).
+    void start(const World<D>& w, RunLoopState& loop) const {
+        loop.initial_energy = w.elastic_energy() + free_kinetic_energy(w);
+        loop.kinetic_early_max = free_kinetic_energy(w);
+        loop.kinematic_work = 0;
+    }
+
+    /// After every step: the work of the particles moving at a prescribed velocity; every kCheckEvery steps
+    /// the checks. Throws RunError naming the step and the likely cause.
+    void after_step(const World<D>& w, RunLoopState& loop) const {
+        const auto& p = w.particles;
+        for (Index i : kinematic_) loop.kinematic_work -= dot(p.force[i], p.velocity[i]) * w.time_step();
+        const long step = w.step_count();
+        if (step % kCheckEvery != 0) return;
+        // (a) energy blow-up: far above what the run has seen early on and far above all the energy put in
+        const real ke = free_kinetic_energy(w);
+        real supplied = loop.initial_energy + loop.kinematic_work;
+        for (const auto& wall : w.walls) supplied += wall.work;
+        if (norm2(w.settings.gravity) > 0)
+            for (Index i = 0; i < p.size(); ++i)
+                if (p.constraint[i] == Constraint::Free)
+                    supplied += p.mass[i] * dot(w.settings.gravity, p.position[i] - p.initial_position[i]);
+        const real scale = std::max(supplied, floor_);
+        if (!std::isfinite(ke) || (ke > kGrowth * loop.kinetic_early_max && ke > kSupply * scale))
+            throw RunError(fmt::format(
+                "step {} (t = {:.6g} s): the run went unstable (energy blow-up): the kinetic energy {:.4g} {} is {:.3g} "
+                "times its largest value of the first {} steps and {:.3g} times the energy put in so far ({:.4g} {}: "
+                "initial elastic and kinetic energy, work of walls, gravity and moving particles). {}",
+                step, w.time(), ke, D == 2 ? "J/m" : "J", loop.kinetic_early_max > 0 ? ke / loop.kinetic_early_max : ke,
+                kEarlySteps, ke / scale, scale, D == 2 ? "J/m" : "J", hint(w)));
+        // (b) a particle far outside the initial specimen
+        real far2 = 0;
+        Index far = -1;
+        for (Index i = 0; i < p.size(); ++i) {
+            const real d2 = norm2(p.position[i] - centre_);
+            if (d2 > far2) far2 = d2, far = i;
+        }
+        if (far >= 0 && far2 > limit_ * limit_)
+            throw RunError(fmt::format(
+                "step {} (t = {:.6g} s): particle {} left the domain: it is {:.4g} m from the centre of the initial "
+                "specimen, beyond the limit of {:.4g} m (simulation.domain_limit; default 100 x the specimen's size). "
+                "The run went unstable or the particle was flung out. {}",
+                step, w.time(), far, std::sqrt(far2), limit_, hint(w)));
+        if (step <= kEarlySteps) loop.kinetic_early_max = std::max(loop.kinetic_early_max, ke);
+    }
+
+private:
+    static real free_kinetic_energy(const World<D>& w) {
+        const auto& p = w.particles;
+        real e = 0;
+        for (Index i = 0; i < p.size(); ++i)
+            if (p.constraint[i] == Constraint::Free)
+                e += 0.5 * p.mass[i] * norm2(p.velocity[i]) + 0.5 * p.inertia[i] * dot(p.angular_velocity[i], p.angular_velocity[i]);
+        return e;
+    }
+    std::string hint(const World<D>& w) const {
+        const real estimate = estimate_;
+        return fmt::format(
+            "Likely cause: the time step {:.4g} s is {:.3g} times the critical estimate {:.4g} s (at the start) for the contact "
+            "stiffness (stiffest contact k = {:.4g} {}); use time_step = \"auto\", a smaller step or softer contacts",
+            w.time_step(), w.time_step() / estimate, estimate, stiffness_, D == 2 ? "Pa" : "N/m");
+    }
+    Vec<D> centre_{};
+    real limit_ = 0, stiffness_ = 0, floor_ = 0, estimate_ = 0;
+    std::vector<Index> kinematic_;
+};
+
+/// history.csv of a restarted run: the rows of an earlier history.csv up to `step` (without its header).
+std::string history_rows_up_to(const std::string& path, long step) {
+    std::ifstream in(path);
+    std::string line, kept;
+    if (!in || !std::getline(in, line)) return kept;  // no file, or no header
+    while (std::getline(in, line)) {
+        const auto comma = line.find(',');
+        if (comma == std::string::npos) break;
+        char* end = nullptr;
+        const long s = std::strtol(line.c_str() + comma + 1, &end, 10);
+        if (end == line.c_str() + comma + 1 || s > step) break;
+        kept += line;
+        kept += '\n';
+    }
+    return kept;
+}
+
+/// history.csv = the header of `part`, the kept rows, then the rows of `part`; written atomically.
+void merge_history(const std::string& target, const std::string& kept, const std::string& part) {
+    std::ifstream in(part);
+    std::string header, line;
+    std::getline(in, header);
+    const std::string tmp = target + ".tmp";
+    {
+        std::ofstream out(tmp, std::ios::trunc);
+        if (!out) throw RunError("cannot write " + tmp);
+        out << header << '\n' << kept;
+        while (std::getline(in, line)) out << line << '\n';
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, target, ec);
+    if (ec) throw RunError("cannot rename " + tmp + " to " + target + ": " + ec.message());
+}
+
 template <int D>
 nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experiment, const RunOptions& opt) {
     namespace fs = std::filesystem;
     fs::create_directories(opt.out_dir);
     const std::string dir = opt.out_dir + "/";
 
+    // All of this from the world as the scenario built it, so that a restart computes the same.
     real duration = sc.control.duration;
     if (sc.control.steps < 0 && duration < 0) duration = experiment ? experiment->time_limit(world) : 0.0;
     const long total_steps = sc.control.steps >= 0 ? sc.control.steps : long(std::ceil(duration / world.time_step() - 1e-9));
     const long bonds_initial = world.intact_bond_count();
+    const long checkpoint_every = opt.checkpoint_every >= 0 ? opt.checkpoint_every : sc.control.checkpoint_interval;
+    const std::string checkpoint_path = dir + "checkpoint.bin";
+    const StabilityMonitor<D> monitor(world, sc.control.domain_limit);
+    RunLoopState loop;
+    loop.peak_force.assign(world.walls.size(), 0.0);
+    monitor.start(world, loop);
+
+    // A restart: the state from the checkpoint, and the history rows up to its step.
+    const bool restarted = !opt.restart_file.empty();
+    std::string kept_history;
+    if (restarted) {
+        loop = read_checkpoint<D>(opt.restart_file, world, experiment, sc.type);
+        std::string source = dir + "history.csv";
+        if (!fs::exists(source)) source = (fs::path(opt.restart_file).parent_path() / "history.csv").string();
+        kept_history = history_rows_up_to(source, loop.steps_done);
+    }
+    const std::string history_path = dir + "history.csv", part_path = dir + "history.csv.part";
+
     write_specimen_csv(dir + "specimen.csv", world);
-    HistoryWriter<D> history(dir + "history.csv", world,
+    HistoryWriter<D> history(restarted ? part_path : history_path, world,
                              experiment ? experiment->history_columns() : std::vector<std::string>{});
     auto write_history_row = [&] { history.write_row(world, experiment ? experiment->history_values() : std::vector<real>{}); };
-    std::vector<real> peak_force(world.walls.size(), 0.0);
+    auto save_checkpoint = [&] {
+        write_checkpoint<D>(checkpoint_path, world, experiment, sc.type, loop);
+        if (restarted) {
+            history.flush();
+            merge_history(history_path, kept_history, part_path);
+        }
+    };
 
     const auto start = std::chrono::steady_clock::now();
     auto last_report = start;
     std::string failure;
     bool interrupted = false;
-    long done = 0;
+    bool checkpointed = false;
+    long done = loop.steps_done;
+    const long done_at_start = done;
+    // A checkpoint written at the step the experiment's stop rule was met continues with no step.
+    const bool already_finished = restarted && experiment && experiment->finished();
     try {
-        for (; done < total_steps; ++done) {
+        for (; !already_finished && done < total_steps; ++done) {
             if (opt.stop_requested && opt.stop_requested()) {
                 interrupted = true;
+                if (checkpoint_every > 0) {
+                    loop.steps_done = done;
+                    save_checkpoint();
+                    checkpointed = true;
+                }
                 break;
             }
             if (experiment) experiment->before_step(world);
             world.step();
             if (experiment) experiment->after_step(world);
             for (std::size_t w = 0; w < world.walls.size(); ++w)
-                peak_force[w] = std::max(peak_force[w], norm(world.walls[w].force));
+                loop.peak_force[w] = std::max(loop.peak_force[w], norm(world.walls[w].force));
+            monitor.after_step(world, loop);
             const bool stop = experiment && experiment->finished();
             if (world.step_count() % sc.control.output_interval == 0 || done + 1 == total_steps || stop) write_history_row();
+            if (checkpoint_every > 0 && world.step_count() % checkpoint_every == 0) {
+                loop.steps_done = done + 1;
+                save_checkpoint();
+                checkpointed = true;
+            }
             if (stop) {
                 ++done;
                 break;
@@ -73,8 +251,13 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
     }
     const double wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     history.flush();
+    if (restarted) {
+        merge_history(history_path, kept_history, part_path);
+        fs::remove(part_path);
+    }
     write_particles_csv(dir + "particles.csv", world);
     write_broken_bonds_csv(dir + "broken_bonds.csv", world);
+    const std::vector<real>& peak_force = loop.peak_force;
 
     nlohmann::json s;
     s["rockdem_version"] = ROCKDEM_VERSION;
@@ -98,7 +281,7 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
     s["neighbour_rebuilds"] = world.neighbour_rebuilds();
     s["wall_seconds"] = wall_seconds;
     s["threads"] = thread_count();
-    s["particle_steps_per_second"] = wall_seconds > 0 ? double(world.particles.size()) * double(done) / wall_seconds : 0.0;
+    s["particle_steps_per_second"] = wall_seconds > 0 ? double(world.particles.size()) * double(done - done_at_start) / wall_seconds : 0.0;
     nlohmann::json walls = nlohmann::json::array();
     for (std::size_t w = 0; w < world.walls.size(); ++w) {
         const auto& wall = world.walls[w];
@@ -117,6 +300,8 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
         experiment->write_files(world, opt.out_dir);
     }
     s["notices"] = world.notices;
+    if (restarted) s["restarted_from"] = {{"file", opt.restart_file}, {"step", done_at_start}};
+    if (checkpointed) s["checkpoint"] = {{"file", checkpoint_path}, {"step", loop.steps_done}, {"every", checkpoint_every}};
     s["status"] = !failure.empty() ? "failed" : interrupted ? "interrupted" : "completed";
     if (!failure.empty()) s["error"] = failure;
     std::ofstream(dir + "summary.json") << s.dump(2) << '\n';

@@ -18,10 +18,18 @@ struct RunOptions {
     std::function<void(real, long, long)> progress;
     /// Polled between steps; true stops the run cleanly (outputs are still written).
     std::function<bool()> stop_requested;
+    /// Steps between checkpoints written to out_dir/checkpoint.bin; -1: the scenario's
+    /// simulation.checkpoint_interval; 0: none.
+    long checkpoint_every = -1;
+    /// Continue from this checkpoint (io/checkpoint.hpp) instead of the scenario's initial state; the scenario
+    /// must be the one the checkpoint was written for. history.csv keeps its rows up to the checkpoint's step.
+    std::string restart_file;
 };
 
 /// Runs the scenario to its end and writes summary.json, history.csv, particles.csv, broken_bonds.csv.
-/// Returns the summary. Throws RunError when the run goes unstable (the outputs so far are written first).
+/// Returns the summary. Throws RunError when the run goes unstable (the outputs so far are written first):
+/// a non-finite position, an energy blow-up or a particle leaving the domain (see docs/scenario_format.md).
+/// Throws InputError when options.restart_file cannot be read or belongs to another scenario.
 nlohmann::json run_scenario(Scenario& scenario, const RunOptions& options);
 
 }  // namespace rockdem

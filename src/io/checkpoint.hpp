@@ -1,0 +1,177 @@
+// Checkpoint and restart: the full state of a run in one binary file, so that a run continued from it
+// (`rockdem run SCENARIO --restart FILE`) gives the same bits as one that was never interrupted.
+//
+// The scenario defines the set-up; the checkpoint replaces its state: every particle array, both contact
+// lists with their history, the walls and primitives with their motion and recorded force and work, the
+// crack log, the notices, time, step, dt and the world's neighbour-list bookkeeping (positions at the last
+// rebuild, rebuild count), the experiment's own state (Experiment::save / load) and the run loop's (steps
+// done, peak wall forces, the stability monitor).
+//
+// File layout (native byte order, checked by an endianness marker; docs/scenario_format.md):
+//   header:  "ROCKDEMCKPT\0" (12 bytes), u32 format version, u32 0x01020304, i32 dimension,
+//            i64 particle count, u64 set-up fingerprint, u64 payload size, u64 payload checksum (FNV-1a)
+//   payload: tagged sections "MATL" (material names, experiment type), "WRLD", "EXPT", "LOOP", "END."
+// A file that is truncated, corrupt, of another version or dimension, or written for another set-up is
+// refused with an InputError naming the file and the reason, never a crash.
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "core/error.hpp"
+#include "core/vec.hpp"
+
+namespace rockdem {
+
+template <int D>
+class World;
+template <int D>
+class Experiment;
+
+inline constexpr char kCheckpointMagic[12] = {'R', 'O', 'C', 'K', 'D', 'E', 'M', 'C', 'K', 'P', 'T', '\0'};
+inline constexpr std::uint32_t kCheckpointVersion = 1;
+
+/// Appends plain values and arrays to a byte buffer.
+class CheckpointWriter {
+public:
+    template <typename T>
+    void value(const T& v) {
+        static_assert(std::is_trivially_copyable_v<T> && !std::is_same_v<T, bool>, "plain values only (write bools as u8)");
+        append(&v, sizeof(T));
+    }
+    void flag(bool b) { value<std::uint8_t>(b ? 1 : 0); }
+    template <typename T>
+    void array(const std::vector<T>& v) {
+        static_assert(std::is_trivially_copyable_v<T> && !std::is_same_v<T, bool>);
+        value<std::uint64_t>(v.size());
+        if (!v.empty()) append(v.data(), v.size() * sizeof(T));
+    }
+    void string(const std::string& s) {
+        value<std::uint64_t>(s.size());
+        append(s.data(), s.size());
+    }
+    /// A 4-character section marker, checked on reading.
+    void tag(const char (&t)[5]) { append(t, 4); }
+    const std::vector<char>& bytes() const { return buf_; }
+
+private:
+    void append(const void* p, std::size_t n) {
+        const char* c = static_cast<const char*>(p);
+        buf_.insert(buf_.end(), c, c + n);
+    }
+    std::vector<char> buf_;
+};
+
+/// Reads back what a CheckpointWriter wrote; every read is bounds-checked and a short or inconsistent
+/// payload throws InputError ("corrupt checkpoint").
+class CheckpointReader {
+public:
+    static constexpr std::uint64_t kAnyLength = std::numeric_limits<std::uint64_t>::max();
+
+    CheckpointReader(const char* data, std::size_t size, std::string file) : data_(data), size_(size), file_(std::move(file)) {}
+
+    template <typename T>
+    T value() {
+        static_assert(std::is_trivially_copyable_v<T> && !std::is_same_v<T, bool>);
+        need(sizeof(T), "a value");
+        T v;
+        std::memcpy(&v, data_ + pos_, sizeof(T));
+        pos_ += sizeof(T);
+        return v;
+    }
+    template <typename T>
+    void value(T& v) {
+        v = value<T>();
+    }
+    bool flag() {
+        const std::uint8_t b = value<std::uint8_t>();
+        if (b > 1) fail("a flag is neither 0 nor 1");
+        return b == 1;
+    }
+    /// An array; `expected` (unless kAnyLength) is the length it must have.
+    template <typename T>
+    std::vector<T> array(const char* what, std::uint64_t expected = kAnyLength) {
+        static_assert(std::is_trivially_copyable_v<T> && !std::is_same_v<T, bool>);
+        const std::uint64_t n = value<std::uint64_t>();
+        if (expected != kAnyLength && n != expected)
+            fail(std::string(what) + ": " + std::to_string(n) + " entries where " + std::to_string(expected) + " are expected");
+        if (n > (size_ - pos_) / sizeof(T)) fail(std::string(what) + ": the array runs past the end of the file");
+        std::vector<T> v(static_cast<std::size_t>(n));
+        if (n) std::memcpy(v.data(), data_ + pos_, std::size_t(n) * sizeof(T));
+        pos_ += std::size_t(n) * sizeof(T);
+        return v;
+    }
+    template <typename T>
+    void array(std::vector<T>& v, const char* what, std::uint64_t expected = kAnyLength) {
+        v = array<T>(what, expected);
+    }
+    std::string string() {
+        const std::uint64_t n = value<std::uint64_t>();
+        if (n > size_ - pos_) fail("a string runs past the end of the file");
+        std::string s(data_ + pos_, std::size_t(n));
+        pos_ += std::size_t(n);
+        return s;
+    }
+    /// A length (count of items that follow, each of at least `min_item_bytes`), checked against the file size.
+    std::uint64_t count(const char* what, std::uint64_t min_item_bytes = 1) {
+        const std::uint64_t n = value<std::uint64_t>();
+        if (min_item_bytes > 0 && n > (size_ - pos_) / min_item_bytes) fail(std::string(what) + ": count runs past the end of the file");
+        return n;
+    }
+    void tag(const char (&t)[5]) {
+        need(4, std::string("section ") + t);
+        if (std::memcmp(data_ + pos_, t, 4) != 0) fail(std::string("section '") + t + "' not found where expected");
+        pos_ += 4;
+    }
+    bool at_end() const { return pos_ == size_; }
+    [[noreturn]] void fail(const std::string& why) const {
+        throw InputError(file_, "", "corrupt or unreadable checkpoint: " + why);
+    }
+    const std::string& file() const { return file_; }
+
+private:
+    void need(std::size_t n, const std::string& what) const {
+        if (n > size_ - pos_) fail(what + " runs past the end of the file (truncated?)");
+    }
+    const char* data_;
+    std::size_t size_;
+    std::size_t pos_ = 0;
+    std::string file_;
+};
+
+/// The run loop's own state (scenario/run.cpp), saved beside the world's and the experiment's.
+struct RunLoopState {
+    long steps_done = 0;                 ///< steps of the loop so far (== world step count)
+    std::vector<real> peak_force;        ///< per wall: the largest |force| so far
+    // The stability monitor (energy blow-up check).
+    real initial_energy = 0;             ///< elastic + kinetic energy of the free particles at the start
+    real kinetic_early_max = 0;          ///< the largest free-particle kinetic energy of the first 1000 steps
+    real kinematic_work = 0;             ///< work done by particles moving at a prescribed velocity
+};
+
+/// A 64-bit fingerprint of the set-up a checkpoint belongs to: dimension, thickness, gravity, damping
+/// form, time-step settings, materials, interactions, every particle's initial position, radius, mass,
+/// material and constraint, the walls (names, materials, primitive kinds) and the experiment type. Run
+/// control (duration, steps, output and checkpoint intervals, threads) is not part of it, so a restart
+/// may extend a run.
+template <int D>
+std::uint64_t setup_fingerprint(const World<D>& world, const std::string& experiment_type);
+
+/// Write the checkpoint atomically: into `path`.tmp, then renamed over `path`. Throws RunError when the
+/// file cannot be written.
+template <int D>
+void write_checkpoint(const std::string& path, const World<D>& world, const Experiment<D>* experiment,
+                      const std::string& experiment_type, const RunLoopState& loop);
+
+/// Read a checkpoint into `world` and `experiment`, which must have been built (and prepared) from the same
+/// scenario; returns the run loop's state. Throws InputError (file unreadable, truncated or corrupt,
+/// another format version, dimension, particle count, material list or set-up) before changing anything.
+template <int D>
+RunLoopState read_checkpoint(const std::string& path, World<D>& world, Experiment<D>* experiment,
+                             const std::string& experiment_type);
+
+}  // namespace rockdem

@@ -1,0 +1,70 @@
+#include "scenario/pictures.hpp"
+
+#include <fmt/format.h>
+
+#include "io/picture.hpp"
+
+namespace rockdem {
+
+namespace {
+/// Every k-th point, so that a plot of 10^5 steps stays light.
+std::vector<double> thin(const std::vector<double>& v, std::size_t max_points) {
+    if (v.size() <= max_points) return v;
+    const std::size_t stride = (v.size() + max_points - 1) / max_points;
+    std::vector<double> out;
+    for (std::size_t k = 0; k < v.size(); k += stride) out.push_back(v[k]);
+    return out;
+}
+}  // namespace
+
+template <int D>
+void write_lab_test_pictures(const std::string& dir, const World<D>& world, const std::string& test_name,
+                             const std::vector<double>& strain, const std::vector<double>& stress, double youngs_modulus) {
+    write_particle_snapshot<D>(dir + "/failure_mode.png", world, Colouring::IntactBondFraction,
+                               fmt::format("{} test: failure mode (particles with broken bonds in colour)", test_name));
+    CurveSeries curve{"simulated", thin(strain, 4000), thin(stress, 4000)};
+    for (double& s : curve.y) s /= 1e6;
+    std::vector<CurveSeries> series{curve};
+    if (youngs_modulus > 0 && !strain.empty()) {
+        double peak = 0;
+        for (double s : stress) peak = std::max(peak, s);
+        CurveSeries line{fmt::format("E = {:.3g} GPa (E_t50)", youngs_modulus / 1e9), {0.0, peak / youngs_modulus}, {0.0, peak / 1e6}};
+        series.push_back(line);
+    }
+    write_curve_plot(dir + "/stress_strain.png", series, "axial strain [-]", "stress [MPa]",
+                     fmt::format("{} test: stress-strain curve", test_name));
+}
+
+template <int D>
+void write_cutting_pictures(const std::string& dir, const World<D>& world, const std::vector<double>& time,
+                            const std::vector<double>& cutting_force, const std::vector<double>& normal_force,
+                            double evans_force, double nishimatsu_force, double nishimatsu_force_phi16) {
+    const char* unit = D == 2 ? "MN/m" : "MN";
+    CurveSeries fc{"cutting force", thin(time, 6000), thin(cutting_force, 6000)};
+    CurveSeries fn{"normal force", thin(time, 6000), thin(normal_force, 6000)};
+    for (double& t : fc.x) t *= 1e3;
+    for (double& t : fn.x) t *= 1e3;
+    for (double& f : fc.y) f /= 1e6;
+    for (double& f : fn.y) f /= 1e6;
+    std::vector<ReferenceLine> refs{{fmt::format("Evans (1): {:.3g} {}", evans_force / 1e6, unit), evans_force / 1e6}};
+    if (nishimatsu_force > 0)
+        refs.push_back({fmt::format("Nishimatsu (2), phi from formula: {:.3g} {}", nishimatsu_force / 1e6, unit), nishimatsu_force / 1e6});
+    if (nishimatsu_force_phi16 > 0)
+        refs.push_back({fmt::format("Nishimatsu (2), phi = 16 deg: {:.3g} {}", nishimatsu_force_phi16 / 1e6, unit),
+                        nishimatsu_force_phi16 / 1e6});
+    write_curve_plot(dir + "/force_history.png", {fc, fn}, "time [ms]", fmt::format("force [{}]", unit),
+                     "rock cutting: force on the tool", refs);
+    write_particle_snapshot<D>(dir + "/failure_mode.png", world, Colouring::Fragment,
+                               "rock cutting: failure mode (fragments in colour)");
+}
+
+template void write_lab_test_pictures<2>(const std::string&, const World<2>&, const std::string&, const std::vector<double>&,
+                                         const std::vector<double>&, double);
+template void write_lab_test_pictures<3>(const std::string&, const World<3>&, const std::string&, const std::vector<double>&,
+                                         const std::vector<double>&, double);
+template void write_cutting_pictures<2>(const std::string&, const World<2>&, const std::vector<double>&, const std::vector<double>&,
+                                        const std::vector<double>&, double, double, double);
+template void write_cutting_pictures<3>(const std::string&, const World<3>&, const std::vector<double>&, const std::vector<double>&,
+                                        const std::vector<double>&, double, double, double);
+
+}  // namespace rockdem

@@ -1,0 +1,25 @@
+// The pictures each test writes into its output folder (like the paper's figures 5-8): the failure mode
+// (particles coloured by broken bonds or by fragment, cracks marked, tools drawn) and the curves
+// (stress-strain for the laboratory tests; cutting and normal force with the analytical forces).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/world.hpp"
+
+namespace rockdem {
+
+/// failure_mode.png and stress_strain.png of a laboratory test.
+template <int D>
+void write_lab_test_pictures(const std::string& dir, const World<D>& world, const std::string& test_name,
+                             const std::vector<double>& strain, const std::vector<double>& stress, double youngs_modulus);
+
+/// force_history.png (cutting and normal force against time, with Evans and Nishimatsu as dashed lines)
+/// and failure_mode.png (particles by fragment, the tool drawn).
+template <int D>
+void write_cutting_pictures(const std::string& dir, const World<D>& world, const std::vector<double>& time,
+                            const std::vector<double>& cutting_force, const std::vector<double>& normal_force,
+                            double evans_force, double nishimatsu_force, double nishimatsu_force_phi16);
+
+}  // namespace rockdem

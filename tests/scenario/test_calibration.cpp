@@ -1,0 +1,155 @@
+// Automatic calibration (scenario/calibration.hpp) on a small specimen (30 x 30 mm, 145 discs of the paper's
+// sizes): targets that the code itself produced from known micro-parameters are recovered within 5%, in a
+// few iterations, from a start far from them; and a strength ratio that bonded discs cannot give ends in a
+// clear "cannot reach", not a hang.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "io/scenario_file.hpp"
+#include "scenario/calibration.hpp"
+
+namespace rockdem {
+namespace {
+
+// Starting micro-parameters far from the known ones: k_n and R_n off by 2x, R_t/R_n = 4 instead of 1.55.
+const char* kStart = R"(
+[simulation]
+dimension = 2
+time_step = "auto"
+output_interval = 1000
+
+[[materials]]
+name = "rock"
+density = 2650.0
+translational_damping = 0.2
+rotational_damping = 0.2
+
+[[interactions]]
+materials = ["rock", "rock"]
+normal_stiffness = 1e10
+shear_stiffness = 1e10
+friction_coefficient = 0.839
+bond_tensile_strength = 2e5
+bond_shear_strength = 8e5
+
+[specimen]
+material = "rock"
+shape = "box"
+size = [0.03, 0.03]
+radius_min = 0.001
+radius_max = 0.0015
+count = 145
+seed = 1
+)";
+
+CalibrationOptions small_options(const std::string& name) {
+    CalibrationOptions o;
+    o.scenario_text = kStart;
+    o.seeds = 1;
+    o.threads = 1;
+    o.keep_trial_files = false;
+    o.out_dir = (std::filesystem::path(testing::TempDir()) / ("rockdem_calibration_" + name)).string();
+    return o;
+}
+
+// The known parameters. R_t/R_n = 1.55 lies where sigma_c/sigma_t still responds smoothly to R_t/R_n on this
+// specimen: above about 1.65 no bond fails in shear before the peak and the ratio saturates (any R_t/R_n
+// there gives the same targets), and below about 1.4 single shear breaks make the response jagged at the
+// few-% level, so that R_t/R_n could not be pinned to 5% from the targets.
+MicroParameters known() {
+    MicroParameters p;
+    p.normal_stiffness = 2e10;
+    p.stiffness_ratio = 1.0;
+    p.tensile_strength = 1e5;
+    p.strength_ratio = 1.55;
+    p.friction = 0.839;
+    return p;
+}
+
+TEST(Calibration, RecoversKnownParametersFromTheirOwnMacroProperties) {
+    CalibrationOptions o = small_options("recover");
+    const MicroParameters truth = known();
+    const MacroProperties m = simulate_macro_properties(o, truth, 1);
+    ASSERT_GT(m.youngs_modulus, 0);
+    ASSERT_GT(m.tensile_strength, 0);
+    CalibrationTargets t;
+    t.youngs_modulus = m.youngs_modulus;
+    t.compressive_strength = m.compressive_strength;
+    t.tensile_strength = m.tensile_strength;
+    o.tolerance = 0.005;  // tight on the macro side, so that the parameters come out within 5%
+    o.max_iterations = 10;
+    const CalibrationResult r = calibrate(t, o);
+    ASSERT_EQ(r.status, CalibrationStatus::Converged) << r.message;
+    EXPECT_LE(r.iterations, 9);  // 8 on this specimen at 0.5%
+    const MicroParameters& p = r.parameters;
+    EXPECT_NEAR(p.normal_stiffness / truth.normal_stiffness, 1.0, 0.05);
+    EXPECT_NEAR(p.tensile_strength / truth.tensile_strength, 1.0, 0.05);
+    EXPECT_NEAR(p.strength_ratio / truth.strength_ratio, 1.0, 0.05);
+    EXPECT_DOUBLE_EQ(p.stiffness_ratio, 1.0);  // nu not targeted: k_t/k_n kept
+    EXPECT_DOUBLE_EQ(p.friction, 0.839);
+    EXPECT_EQ(r.simulated_tests, 2 * int(r.trials.size()));
+    // The material file and the record of every trial.
+    const std::filesystem::path dir(o.out_dir);
+    ASSERT_TRUE(std::filesystem::exists(dir / "calibrated_rock.toml"));
+    ASSERT_TRUE(std::filesystem::exists(dir / "calibration.json"));
+    std::ifstream in(dir / "calibration.json");
+    const nlohmann::json j = nlohmann::json::parse(in);
+    EXPECT_EQ(j["status"], "converged");
+    EXPECT_EQ(j["trials"].size(), r.trials.size());
+    EXPECT_TRUE(j["trials"][0].contains("parameters"));
+    EXPECT_TRUE(j["trials"][0].contains("seconds"));
+
+    // The calibrated rock can be included by another scenario and gives back the parameters.
+    std::ofstream(dir / "uses_rock.toml") << R"(include = ["calibrated_rock.toml"]
+[simulation]
+dimension = 2
+duration = 1e-6
+[[particles]]
+position = [0.0, 0.0]
+radius = 0.001
+material = "rock"
+)";
+    Scenario sc = load_scenario_file((dir / "uses_rock.toml").string());
+    const World<2>& w = *std::get<std::unique_ptr<World<2>>>(sc.world);
+    const ContactParams c = w.interactions.get(0, 0);
+    EXPECT_NEAR(c.normal_stiffness / p.normal_stiffness, 1.0, 1e-5);
+    EXPECT_NEAR(c.bond_shear_strength / p.shear_strength(), 1.0, 1e-5);
+}
+
+TEST(Calibration, UnreachableStrengthRatioSaysCannotReach) {
+    CalibrationOptions o = small_options("unreachable");
+    const MacroProperties m = simulate_macro_properties(o, known(), 1);
+    CalibrationTargets t;
+    t.youngs_modulus = m.youngs_modulus;
+    t.tensile_strength = m.tensile_strength;
+    t.compressive_strength = 20 * m.tensile_strength;  // sigma_c/sigma_t = 20: far beyond bonded discs
+    o.max_iterations = 10;
+    const CalibrationResult r = calibrate(t, o);
+    EXPECT_EQ(r.status, CalibrationStatus::CannotReach);
+    EXPECT_NE(r.message.find("cannot reach sigma_c/sigma_t"), std::string::npos) << r.message;
+    EXPECT_LE(r.iterations, 6);
+    // The compromise matches E and the strength level sqrt(sigma_c sigma_t) on the calibration specimen.
+    EXPECT_NEAR(r.on_calibration_specimen.youngs_modulus / t.youngs_modulus, 1.0, 0.1);
+}
+
+TEST(Calibration, ContradictoryInputIsAnError) {
+    CalibrationOptions o = small_options("bad");
+    CalibrationTargets t;
+    t.youngs_modulus = 14e9;
+    t.compressive_strength = 60e6;
+    t.tensile_strength = 0;  // missing
+    EXPECT_THROW(calibrate(t, o), InputError);
+    t.tensile_strength = 10e6;
+    o.dimension = 3;  // the starting scenario is 2D
+    EXPECT_THROW(calibrate(t, o), InputError);
+    o.dimension = 0;
+    t.poisson_ratio = 1.5;
+    EXPECT_THROW(calibrate(t, o), InputError);
+}
+
+}  // namespace
+}  // namespace rockdem
