@@ -541,6 +541,24 @@ std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
         }
     }
 
+    // [output]
+    if (const toml::node* on = root.node("output")) {
+        if (!on->is_table()) root.fail("output", "must be a table [output]");
+        TableReader o(*on->as_table(), "output", file);
+        sc.control.vtk_interval = o.integer("vtk_interval", 0, 1'000'000'000L, 0);
+        if (const toml::node* tn = o.node("snapshot_times")) {
+            if (!tn->is_array()) o.fail("snapshot_times", "must be an array of times in s, e.g. [0.002, 0.0065]");
+            for (auto& e : *tn->as_array()) {
+                const std::optional<double> t = e.value<double>();
+                if (!t || e.is_boolean() || !(*t >= 0) || !std::isfinite(*t)) o.fail("snapshot_times", "entries must be times >= 0 s");
+                sc.control.snapshot_times.push_back(*t);
+            }
+            std::sort(sc.control.snapshot_times.begin(), sc.control.snapshot_times.end());
+        }
+        sc.control.snapshot_colouring = o.choice("snapshot_colouring", {"bonds", "fragments", "speed"}, "bonds");
+        o.finish();
+    }
+
     // [bonding]
     if (const toml::node* bn = root.node("bonding")) {
         if (!bn->is_table()) root.fail("bonding", "must be a table [bonding]");

@@ -24,6 +24,9 @@ struct RunControl {
     /// A particle farther than this from the centre of the initial specimen stops the run [m]; 0: 100 x the
     /// diagonal of the specimen's bounding box.
     real domain_limit = 0;
+    long vtk_interval = 0;               ///< [output] steps between ParaView frames; 0: none
+    std::vector<real> snapshot_times;    ///< [output] simulated times of PNG snapshots [s]
+    std::string snapshot_colouring = "bonds";  ///< bonds, fragments or speed
 };
 
 struct Scenario {

@@ -58,6 +58,11 @@ tool_shear_stiffness = 2e10     # k_t^rt [Pa]
 tool_friction = 0.3             # mu^rt
 rock_tensile_strength = 12.7e6  # Pa: the paper's direct tension result, for Evans (1) and Nishimatsu (2)
 rock_compressive_strength = 60e6
+
+[output]
+vtk_interval = 5000             # steps between ParaView frames (vtk/paper-cutting.pvd)
+snapshot_times = [0.002, 0.0065, 0.01]   # s: failure-mode pictures, like the paper's figure 8
+snapshot_colouring = "fragments"
 )",
                          kPaperSpecimen)});
     v.push_back({"paper-compression",

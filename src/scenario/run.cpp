@@ -13,6 +13,8 @@
 #include "core/threads.hpp"
 #include "io/checkpoint.hpp"
 #include "io/output.hpp"
+#include "io/picture.hpp"
+#include "io/vtk_writer.hpp"
 
 namespace rockdem {
 
@@ -193,6 +195,17 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
     HistoryWriter<D> history(restarted ? part_path : history_path, world,
                              experiment ? experiment->history_columns() : std::vector<std::string>{});
     auto write_history_row = [&] { history.write_row(world, experiment ? experiment->history_values() : std::vector<real>{}); };
+    // ParaView frames every vtk_interval steps (the first at the start) and PNG snapshots at chosen times.
+    std::unique_ptr<VtkSeries<D>> vtk;
+    if (sc.control.vtk_interval > 0) {
+        vtk = std::make_unique<VtkSeries<D>>(opt.out_dir + "/vtk", sc.name);
+        if (world.step_count() == 0) vtk->write_frame(world);
+    }
+    std::size_t next_snapshot = 0;
+    while (next_snapshot < sc.control.snapshot_times.size() && sc.control.snapshot_times[next_snapshot] < world.time()) ++next_snapshot;
+    const Colouring snapshot_colouring = sc.control.snapshot_colouring == "fragments" ? Colouring::Fragment
+                                         : sc.control.snapshot_colouring == "speed"   ? Colouring::Speed
+                                                                                      : Colouring::IntactBondFraction;
     auto save_checkpoint = [&] {
         write_checkpoint<D>(checkpoint_path, world, experiment, sc.type, loop);
         if (restarted) {
@@ -229,6 +242,12 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
             monitor.after_step(world, loop);
             const bool stop = experiment && experiment->finished();
             if (world.step_count() % sc.control.output_interval == 0 || done + 1 == total_steps || stop) write_history_row();
+            if (vtk && world.step_count() % sc.control.vtk_interval == 0) vtk->write_frame(world);
+            while (next_snapshot < sc.control.snapshot_times.size() && world.time() >= sc.control.snapshot_times[next_snapshot]) {
+                write_particle_snapshot<D>(fmt::format("{}snapshot_{:03d}.png", dir, next_snapshot), world, snapshot_colouring,
+                                           fmt::format("{}: t = {:.4g} ms", sc.name, world.time() * 1e3));
+                ++next_snapshot;
+            }
             if (checkpoint_every > 0 && world.step_count() % checkpoint_every == 0) {
                 loop.steps_done = done + 1;
                 save_checkpoint();
