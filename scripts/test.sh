@@ -13,4 +13,6 @@ export OMP_NUM_THREADS=1
 ctest --test-dir build --output-on-failure -j "$jobs"
 cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DROCKDEM_SANITIZE=ON -DROCKDEM_OPENMP=OFF
 cmake --build build-sanitize -j "$jobs"
+# fontconfig (under Cairo's text) keeps a process-lifetime cache: suppressed, see tests/sanitizer/lsan.supp.
+export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizer/lsan.supp:print_suppressions=0"
 ctest --test-dir build-sanitize --output-on-failure -j "$jobs" -L unit

@@ -63,6 +63,9 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 
 int line_of(const toml::node& n) { return int(n.source().begin.line); }
 
+/// Where TableReader echoes the values it reads (set while read_scenario runs).
+thread_local nlohmann::json* g_inputs = nullptr;
+
 /// Reads one TOML table, remembering which keys were used, so that the rest can be reported as unknown.
 class TableReader {
 public:
@@ -96,42 +99,60 @@ public:
         return t_.get(key);
     }
 
+    /// Every value read, with the defaults filled in, goes into the scenario's echo of its inputs (except the
+    /// particles listed one by one, which particles.csv and specimen.csv hold).
+    void echo_as(std::string path) { echo_path_ = std::move(path); }
+    std::string echo_key(const std::string& key) const { return echo_path_.empty() ? key_path(key) : echo_path_ + "." + key; }
+    template <typename T>
+    T record(const std::string& key, T value) const {
+        if (g_inputs && path_.rfind("particles[", 0) != 0) (*g_inputs)[echo_key(key)] = value;
+        return value;
+    }
+    template <int D>
+    Vec<D> record_vector(const std::string& key, const Vec<D>& v) const {
+        if (g_inputs && path_.rfind("particles[", 0) != 0) {
+            nlohmann::json a = nlohmann::json::array();
+            for (int k = 0; k < D; ++k) a.push_back(v[k]);
+            (*g_inputs)[echo_key(key)] = a;
+        }
+        return v;
+    }
     real number(const std::string& key, Range range, std::optional<real> fallback = std::nullopt) {
         const toml::node* n = node(key);
         if (!n) {
-            if (fallback) return *fallback;
+            if (fallback) return record(key, *fallback);
             fail_missing(key, "missing (a number in " + range.text() + ")");
         }
         std::optional<double> v = n->value<double>();
         if (!v || n->is_boolean()) fail(key, fmt::format("must be a number in {}", range.text()));
         if (!range.contains(*v)) fail(key, fmt::format("{:g} is outside {}", *v, range.text()));
-        return *v;
+        return record(key, *v);
     }
     long integer(const std::string& key, long lo, long hi, std::optional<long> fallback = std::nullopt) {
         const toml::node* n = node(key);
         if (!n) {
-            if (fallback) return *fallback;
+            if (fallback) return record(key, *fallback);
             fail_missing(key, fmt::format("missing (an integer in [{}, {}])", lo, hi));
         }
         if (!n->is_integer()) fail(key, fmt::format("must be an integer in [{}, {}]", lo, hi));
         const long v = long(*n->value<int64_t>());
         if (v < lo || v > hi) fail(key, fmt::format("{} is outside [{}, {}]", v, lo, hi));
-        return v;
+        return record(key, v);
     }
     bool boolean(const std::string& key, bool fallback) {
         const toml::node* n = node(key);
-        if (!n) return fallback;
+        if (!n) return record(key, fallback);
         if (!n->is_boolean()) fail(key, "must be true or false");
-        return *n->value<bool>();
+        return record(key, *n->value<bool>());
     }
     std::string string(const std::string& key, std::optional<std::string> fallback = std::nullopt) {
         const toml::node* n = node(key);
         if (!n) {
-            if (fallback) return *fallback;
+            if (fallback) return record(key, *fallback);
             fail_missing(key, "missing (a string)");
         }
         if (!n->is_string()) fail(key, "must be a string");
-        return std::string(*n->value<std::string>());
+        return record(key, std::string(*n->value<std::string>()));
     }
     std::string choice(const std::string& key, const std::vector<std::string>& allowed, const std::string& fallback) {
         const std::string v = string(key, fallback);
@@ -146,10 +167,10 @@ public:
     Vec<D> vector(const std::string& key, std::optional<Vec<D>> fallback = std::nullopt) {
         const toml::node* n = node(key);
         if (!n) {
-            if (fallback) return *fallback;
+            if (fallback) return record_vector(key, *fallback);
             fail_missing(key, fmt::format("missing (an array of {} numbers in m or m/s)", D));
         }
-        return to_vector<D>(*n, key);
+        return record_vector(key, to_vector<D>(*n, key));
     }
     template <int D>
     Vec<D> to_vector(const toml::node& n, const std::string& key) const {
@@ -200,6 +221,7 @@ private:
     std::string path_;
     const std::string& file_;
     std::set<std::string> known_;
+    std::string echo_path_;
 };
 
 /// The array of tables `key` (e.g. [[particles]]), or empty.
@@ -411,6 +433,7 @@ std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
     // [[materials]]
     for (const toml::table* t : tables(root, "materials", true)) {
         TableReader m(*t, "materials", file);
+        m.echo_as(fmt::format("materials[{}]", w.materials.size()));
         Material mat;
         mat.name = m.string("name");
         if (w.find_material(mat.name) >= 0) m.fail("name", "material '" + mat.name + "' is defined twice");
@@ -434,8 +457,10 @@ std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
     // [[interactions]]
     const char* stiffness_unit = D == 2 ? "Pa (N/m per m of thickness)" : "N/m";
     const char* strength_unit = D == 2 ? "N/m (per m of thickness)" : "N";
+    int interaction_index = 0;
     for (const toml::table* t : tables(root, "interactions", true)) {
         TableReader c(*t, "interactions", file);
+        c.echo_as(fmt::format("interactions[{}]", interaction_index++));
         const toml::node* mn = c.node("materials");
         if (!mn || !mn->is_array() || mn->as_array()->size() != 2 || !(*mn->as_array())[0].is_string() ||
             !(*mn->as_array())[1].is_string())
@@ -752,6 +777,11 @@ Scenario read_scenario(const std::string& text, const std::string& file_name, co
     Scenario sc;
     sc.file = file_name;
     sc.name = std::filesystem::path(file_name).stem().string();
+    sc.inputs = nlohmann::json::object();
+    struct EchoGuard {
+        explicit EchoGuard(nlohmann::json* j) { g_inputs = j; }
+        ~EchoGuard() { g_inputs = nullptr; }
+    } echo(&sc.inputs);
     TableReader root(root_table, "", file_name);
     const toml::node* sim = root.node("simulation");
     if (!sim || !sim->is_table()) root.fail("simulation", "missing: a [simulation] table is needed");

@@ -41,6 +41,8 @@ struct Scenario {
     long bonds_installed = 0;
     /// Statistics of a generated specimen (empty when the particles were listed or imported).
     nlohmann::json specimen;
+    /// Every input value as read, with the defaults filled in (key path -> value), for summary.json.
+    nlohmann::json inputs;
 };
 
 /// Read a scenario from TOML text. `overrides` are "section.key=value" strings applied before reading

@@ -312,6 +312,7 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
     }
     s["walls"] = walls;
     s["type"] = sc.type;
+    s["inputs"] = sc.inputs;
     if (!sc.specimen.is_null()) s["specimen"] = sc.specimen;
     if (experiment) {
         s["results"] = experiment->results(world);
