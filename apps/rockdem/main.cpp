@@ -283,6 +283,12 @@ int main(int argc, char** argv) {
             if (const auto* b = rockdem::find_builtin_scenario(scenario_path); b && !std::ifstream(scenario_path)) {
                 sc = rockdem::read_scenario(b->text, b->name, overrides);
             } else {
+                if (!std::ifstream(scenario_path)) {
+                    std::string names;
+                    for (const auto& bi : rockdem::builtin_scenarios()) names += (names.empty() ? "" : ", ") + bi.name;
+                    throw rockdem::InputError(scenario_path, "",
+                                              "cannot open the scenario file, and there is no built-in scenario of this name (built-ins: " + names + ")");
+                }
                 sc = rockdem::load_scenario_file(scenario_path, overrides);
             }
             if (threads > 0) rockdem::set_thread_count(threads);
