@@ -825,6 +825,8 @@ Scenario read_scenario(const std::string& text, const std::string& file_name, co
     return sc;
 }
 
+void merge_scenario_tables(toml::table& into, const toml::table& from) { merge_into(into, from); }
+
 Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides) {
     std::ifstream in(path);
     if (!in) throw InputError(path, "", "cannot open the scenario file");

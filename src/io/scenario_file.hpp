@@ -8,6 +8,8 @@
 #include <variant>
 #include <vector>
 
+#include <toml++/toml.h>
+
 #include "engine/world.hpp"
 #include "scenario/experiment.hpp"
 
@@ -49,6 +51,10 @@ struct Scenario {
 /// (value in TOML syntax). Throws InputError naming the file, line and key.
 Scenario read_scenario(const std::string& text, const std::string& file_name,
                        const std::vector<std::string>& overrides = {});
+/// The merge of `include = [...]`: arrays of tables ([[materials]], ...) are concatenated, `from`'s first;
+/// in tables, `into`'s keys win.
+void merge_scenario_tables(toml::table& into, const toml::table& from);
+
 /// Read a scenario file from disk (InputError if it cannot be read).
 Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides = {});
 

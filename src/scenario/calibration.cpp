@@ -63,22 +63,6 @@ solid_fraction = 0.6
 seed = 1
 )";
 
-/// `include = [...]` merged as io/scenario_file.cpp does: arrays of tables concatenated (included first),
-/// tables merged with the including file's keys winning.
-void merge_into(toml::table& into, const toml::table& from) {
-    for (auto&& [k, v] : from) {
-        toml::node* mine = into.get(k.str());
-        if (!mine) {
-            into.insert(k.str(), v);
-        } else if (mine->is_table() && v.is_table()) {
-            merge_into(*mine->as_table(), *v.as_table());
-        } else if (mine->is_array_of_tables() && v.is_array_of_tables()) {
-            toml::array merged = *v.as_array();
-            for (auto& e : *mine->as_array()) merged.push_back(e);
-            into.insert_or_assign(k.str(), merged);
-        }
-    }
-}
 
 toml::table parse(const std::string& text, const std::string& file) {
     try {
@@ -112,7 +96,7 @@ void apply_includes(toml::table& root, const std::string& file, int depth) {
         ss << in.rdbuf();
         toml::table other = parse(ss.str(), path);
         apply_includes(other, path, depth + 1);
-        merge_into(root, other);
+        merge_scenario_tables(root, other);
     }
 }
 
