@@ -129,6 +129,8 @@ const std::vector<BuiltinScenario>& builtin_scenarios() {
     return all;
 }
 
+const char* paper_rock_toml() { return kPaperRock; }
+
 const BuiltinScenario* find_builtin_scenario(const std::string& name) {
     for (const auto& b : builtin_scenarios())
         if (b.name == name) return &b;

@@ -14,6 +14,10 @@ struct BuiltinScenario {
 };
 
 const std::vector<BuiltinScenario>& builtin_scenarios();
+/// The paper's rock (section 6) as [[materials]] "rock" and its [[interactions]] block: k_n = k_t = 20 GPa,
+/// mu = 0.839, R_n = 0.1 MN/m, R_t = 1 MN/m, alpha = 0.2; shared by the built-ins and the tests.
+const char* paper_rock_toml();
+
 /// nullptr if there is no built-in of that name.
 const BuiltinScenario* find_builtin_scenario(const std::string& name);
 

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "io/scenario_file.hpp"
+#include "scenario/builtin.hpp"
 #include "scenario/run.hpp"
 
 namespace rockdem {
@@ -26,19 +27,7 @@ threads = 1
 [scenario]
 type = "{}"
 
-[[materials]]
-name = "rock"
-density = 2650.0
-translational_damping = 0.2
-rotational_damping = 0.2
-
-[[interactions]]
-materials = ["rock", "rock"]
-normal_stiffness = 2e10
-shear_stiffness = 2e10
-friction_coefficient = 0.839
-bond_tensile_strength = 1e5
-bond_shear_strength = 1e6
+{}
 
 [specimen]
 material = "rock"
@@ -47,7 +36,7 @@ radius_max = 0.0015
 seed = 1
 {}
 )",
-                       type, specimen);
+                       type, paper_rock_toml(), specimen);
 }
 
 // 30 x 30 mm, 145 discs (solid fraction 0.81, 3.7 bonds per disc), and a 30 mm disc as dense. Small and fast

@@ -13,6 +13,7 @@
 
 #include "io/scenario_file.hpp"
 #include "scenario/lab_test.hpp"
+#include "scenario/builtin.hpp"
 #include "scenario/run.hpp"
 
 namespace rockdem {
@@ -30,19 +31,7 @@ threads = 1
 type = "compression"
 loading_speed = {}
 
-[[materials]]
-name = "rock"
-density = 2650.0
-translational_damping = 0.2
-rotational_damping = 0.2
-
-[[interactions]]
-materials = ["rock", "rock"]
-normal_stiffness = 2e10
-shear_stiffness = 2e10
-friction_coefficient = 0.839
-bond_tensile_strength = 1e5
-bond_shear_strength = 1e6
+{}
 
 [specimen]
 material = "rock"
@@ -53,7 +42,7 @@ radius_max = 0.0015
 solid_fraction = 0.86
 seed = 1
 )",
-                       speed);
+                       speed, paper_rock_toml());
 }
 
 nlohmann::json run_at(real speed, const std::string& name) {
