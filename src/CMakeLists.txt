@@ -8,6 +8,7 @@ add_library(rockdem_core STATIC
   geometry/wall.cpp
   neighbour/cell_grid.cpp
   specimen/packing.cpp
+  specimen/bond_strength_spread.cpp
   engine/world.cpp
   io/scenario_file.cpp
   io/output.cpp

@@ -82,12 +82,14 @@ inline ContactResponse<D> frictional_contact(const ContactParams& p, const Conta
 /// One pair, bonded or not, Eqs. (13)-(14). A bond breaks at once and for good when the tensile force
 /// exceeds R_n (F_n > R_n) or the shear force exceeds R_t (|F_T| > R_t); the pair then carries the
 /// frictional contact in the same step. bond_length is d0, the centre distance at installation, so that
-/// the normal spring of a bond is unstressed when it is made: u_n = |x_j - x_i| - d0.
+/// the normal spring of a bond is unstressed when it is made: u_n = |x_j - x_i| - d0. strength_factor
+/// scales this bond's R_n and R_t (heterogeneous rock; 1 for the pair's own values).
 template <int D>
 [[gnu::always_inline]] inline ContactResponse<D> elastic_brittle_contact(const ContactParams& p,
                                                                          const ContactGeometry<D>& g, real bond_length,
                                                                          Vec<D>& shear_displacement,
-                                                                         std::uint8_t& state) {
+                                                                         std::uint8_t& state,
+                                                                         real strength_factor = 1.0) {
     // Local copies of the pair's history, written back once at the end: through the references the compiler
     // has to store u_t and load it again between the steps below (they might alias p and g), and loading two
     // 8-byte stores as one 16-byte vector misses store-to-load forwarding. Same operations, same bits.
@@ -104,8 +106,8 @@ template <int D>
         const real normal_force = p.normal_stiffness * (g.distance - bond_length);  // Eq. (13)
         const Vec<D> shear = p.shear_stiffness * u;                                  // Eq. (13)
         const real shear_magnitude = norm(shear);
-        const bool tensile_break = normal_force > p.bond_tensile_strength;  // Eq. (14)
-        const bool shear_break = shear_magnitude > p.bond_shear_strength;   // Eq. (14)
+        const bool tensile_break = normal_force > strength_factor * p.bond_tensile_strength;  // Eq. (14)
+        const bool shear_break = shear_magnitude > strength_factor * p.bond_shear_strength;   // Eq. (14)
         if (!tensile_break && !shear_break) {
             s |= kTouching;
             r.normal_force = normal_force;

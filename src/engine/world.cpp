@@ -574,7 +574,7 @@ void World<D>::compute_contact_forces() {
         std::uint8_t new_state = state;
         const ContactResponse<D> res = elastic_brittle_contact(interactions.by_pair_index(contacts.pair[k]), g,
                                                               contacts.bond_length[k], contacts.shear_displacement[k],
-                                                              new_state);
+                                                              new_state, real(contacts.bond_strength_factor[k]));
         contacts.state[k] = new_state;
         contacts.normal_force[k] = res.normal_force;
         contacts.force[k] = res.force_on_i;

@@ -33,7 +33,7 @@ template <int D>
 class Experiment;
 
 inline constexpr char kCheckpointMagic[12] = {'R', 'O', 'C', 'K', 'D', 'E', 'M', 'C', 'K', 'P', 'T', '\0'};
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+inline constexpr std::uint32_t kCheckpointVersion = 2;  // 2: per-bond strength factors
 
 /// Appends plain values and arrays to a byte buffer.
 class CheckpointWriter {

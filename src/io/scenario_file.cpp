@@ -17,6 +17,7 @@
 #include "analysis/analytical.hpp"
 #include "scenario/cutting.hpp"
 #include "scenario/lab_test.hpp"
+#include "specimen/bond_strength_spread.hpp"
 #include "specimen/packing.hpp"
 
 namespace rockdem {
@@ -602,6 +603,37 @@ std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
                 w.add_bond(Index(i), Index(j));
                 ++sc.bonds_installed;
             }
+        }
+        // Heterogeneous bond strengths (off by default): applied to every bond made so far.
+        const std::string distribution = b.choice("strength_distribution", {"none", "weibull", "normal"}, "none");
+        if (distribution != "none") {
+            BondStrengthSpread spread;
+            if (distribution == "weibull") {
+                spread.kind = BondStrengthSpread::Kind::Weibull;
+                spread.weibull_modulus = b.number("weibull_modulus", Range{1, 100, false, false, ""});
+            } else {
+                spread.kind = BondStrengthSpread::Kind::Normal;
+                spread.coefficient_of_variation = b.number("strength_cv", Range{0, 1, true, false, ""});
+            }
+            const long default_seed = sc.specimen.is_object() ? sc.specimen.value("seed", 1L) : 1L;
+            spread.seed = std::uint64_t(b.integer("strength_seed", 0, std::numeric_limits<long>::max(), default_seed));
+            const BondStrengthStats st = apply_bond_strength_spread(w.contacts, spread);
+            if (st.bonds == 0)
+                w.notices.push_back(fmt::format("warning: {}: bonding.strength_distribution = \"{}\": there are no bonds "
+                                                "to give strengths to", file, distribution));
+            sc.bond_strengths = {{"distribution", distribution},
+                                 {"seed", spread.seed},
+                                 {"bonds", st.bonds},
+                                 {"factor_mean", st.mean},
+                                 {"factor_standard_deviation", st.standard_deviation},
+                                 {"factor_min", st.min},
+                                 {"factor_max", st.max}};
+            if (spread.kind == BondStrengthSpread::Kind::Weibull) sc.bond_strengths["weibull_modulus"] = spread.weibull_modulus;
+            else sc.bond_strengths["strength_cv"] = spread.coefficient_of_variation;
+        } else {
+            for (const char* key : {"weibull_modulus", "strength_cv", "strength_seed"})
+                if (b.has(key))
+                    b.fail(key, "is only used with strength_distribution = \"weibull\" or \"normal\"");
         }
         b.finish();
     }

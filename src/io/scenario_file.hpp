@@ -43,6 +43,8 @@ struct Scenario {
     long bonds_installed = 0;
     /// Statistics of a generated specimen (empty when the particles were listed or imported).
     nlohmann::json specimen;
+    /// The bond strength spread ([bonding] strength_distribution), with what the draw gave; null when uniform.
+    nlohmann::json bond_strengths;
     /// Every input value as read, with the defaults filled in (key path -> value), for summary.json.
     nlohmann::json inputs;
 };

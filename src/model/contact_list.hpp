@@ -26,6 +26,9 @@ struct ContactList {
     std::vector<std::int32_t> pair;        ///< index of the material pair in the InteractionTable
     std::vector<std::uint8_t> state;       ///< ContactStateBits
     std::vector<real> bond_length;         ///< d0: centre distance when the bond was installed [m]
+    /// The bond's strengths are R_n and R_t of its material pair times this factor (1: the pair's values;
+    /// drawn per bond from a spread when the rock is heterogeneous, see bond_strength_spread.hpp).
+    std::vector<float> bond_strength_factor;
     std::vector<Vec<D>> shear_displacement;///< u_t, accumulated incrementally in the contact plane [m]
     std::vector<real> normal_force;        ///< F_n, positive in tension [N] (2D: N/m), Eq. (12)
     std::vector<Vec<D>> force;             ///< F = n F_n + F_T acting on i (j receives -F) [N] (2D: N/m)
@@ -39,20 +42,22 @@ struct ContactList {
 
     void clear() { resize(0); }
     void resize(std::size_t n) {
-        i.resize(n), j.resize(n), pair.resize(n), state.resize(n), bond_length.resize(n);
+        i.resize(n), j.resize(n), pair.resize(n), state.resize(n), bond_length.resize(n), bond_strength_factor.resize(n, 1.0f);
         shear_displacement.resize(n), normal_force.resize(n), force.resize(n), torque_i.resize(n);
         torque_j.resize(n), energy.resize(n);
     }
     /// Append a fresh slot with no history.
     void push_back(Index a, Index b, std::int32_t pair_index) {
         i.push_back(a), j.push_back(b), pair.push_back(pair_index), state.push_back(0), bond_length.push_back(0);
+        bond_strength_factor.push_back(1.0f);
         shear_displacement.push_back({}), normal_force.push_back(0), force.push_back({});
         torque_i.push_back({}), torque_j.push_back({}), energy.push_back(0);
     }
     /// Append slot k of another list, with all its history.
     void push_back_copy(const ContactList& o, std::size_t k) {
         i.push_back(o.i[k]), j.push_back(o.j[k]), pair.push_back(o.pair[k]), state.push_back(o.state[k]);
-        bond_length.push_back(o.bond_length[k]), shear_displacement.push_back(o.shear_displacement[k]);
+        bond_length.push_back(o.bond_length[k]), bond_strength_factor.push_back(o.bond_strength_factor[k]);
+        shear_displacement.push_back(o.shear_displacement[k]);
         normal_force.push_back(o.normal_force[k]), force.push_back(o.force[k]);
         torque_i.push_back(o.torque_i[k]), torque_j.push_back(o.torque_j[k]), energy.push_back(o.energy[k]);
     }

@@ -314,6 +314,7 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
     s["type"] = sc.type;
     s["inputs"] = sc.inputs;
     if (!sc.specimen.is_null()) s["specimen"] = sc.specimen;
+    if (!sc.bond_strengths.is_null()) s["bond_strengths"] = sc.bond_strengths;
     if (experiment) {
         s["results"] = experiment->results(world);
         s["result_table"] = experiment->result_table(world);
