@@ -1,5 +1,6 @@
 #include "scenario/sweep.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -7,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "io/picture.hpp"
 #include "io/scenario_file.hpp"
 
 namespace rockdem {
@@ -32,6 +34,50 @@ SweepAxis parse_sweep_axis(const std::string& text) {
     }
     return a;
 }
+
+namespace {
+
+/// One axis of cutting runs: sweep.png, the simulated peak and mean cutting force against the swept value,
+/// beside Evans (1) and Nishimatsu (2) for the same runs.
+void write_sweep_plot(const nlohmann::json& table, const std::vector<SweepAxis>& axes, const std::string& out_dir) {
+    if (axes.size() != 1 || table.empty() || !table[0].contains("peak_cutting_force")) return;
+    const std::string& key = axes[0].key;
+    std::vector<double> x;
+    for (const auto& row : table) {
+        try {
+            x.push_back(std::stod(row[key].get<std::string>()));
+        } catch (const std::exception&) {
+            return;  // not a numeric axis
+        }
+    }
+    const bool depth = key.size() >= 5 && key.compare(key.size() - 5, 5, "depth") == 0;
+    const double x_scale = depth ? 1e3 : 1.0;  // depth in mm
+    struct Curve {
+        const char* result;
+        const char* name;
+    };
+    const Curve curves[] = {{"peak_cutting_force", "simulated peak"},
+                            {"mean_cutting_force", "simulated mean"},
+                            {"evans_force", "Evans (1)"},
+                            {"nishimatsu_force", "Nishimatsu (2), phi from its formula"},
+                            {"nishimatsu_force_phi16", "Nishimatsu (2), phi = 16 deg"}};
+    std::vector<CurveSeries> series;
+    for (const Curve& c : curves) {
+        CurveSeries s;
+        s.name = c.name;
+        for (std::size_t k = 0; k < table.size(); ++k) {
+            s.x.push_back(x[k] * x_scale);
+            const auto& row = table[k];
+            s.y.push_back(row.contains(c.result) ? row[c.result].get<double>() / 1e6 : std::nan(""));
+        }
+        series.push_back(std::move(s));
+    }
+    const std::string x_label = depth ? key + " [mm]" : key;
+    write_curve_plot(out_dir + "/sweep.png", series, x_label, "cutting force [MN/m in 2D, MN in 3D]",
+                     "Cutting force against " + key);
+}
+
+}  // namespace
 
 nlohmann::json run_sweep(const std::string& scenario_text, const std::string& file_name, const std::vector<SweepAxis>& axes,
                          const std::vector<std::string>& overrides, const std::string& out_dir, bool quiet) {
@@ -90,6 +136,7 @@ nlohmann::json run_sweep(const std::string& scenario_text, const std::string& fi
         csv << '\n';
     }
     std::ofstream(out_dir + "/sweep.json") << table.dump(2) << '\n';
+    write_sweep_plot(table, axes, out_dir);
     return table;
 }
 

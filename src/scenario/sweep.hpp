@@ -19,7 +19,8 @@ struct SweepAxis {
 /// Parses "section.key=v1,v2,v3" (InputError if malformed).
 SweepAxis parse_sweep_axis(const std::string& text);
 
-/// Runs every combination into out_dir/run_NNN/ and writes out_dir/sweep.csv and out_dir/sweep.json.
+/// Runs every combination into out_dir/run_NNN/ and writes out_dir/sweep.csv and out_dir/sweep.json, and for
+/// one numeric axis of cutting runs out_dir/sweep.png (peak and mean cutting force beside Evans and Nishimatsu).
 /// `scenario_text`/`file_name` as for read_scenario; `overrides` apply to every run. Returns the table.
 nlohmann::json run_sweep(const std::string& scenario_text, const std::string& file_name, const std::vector<SweepAxis>& axes,
                          const std::vector<std::string>& overrides, const std::string& out_dir, bool quiet);

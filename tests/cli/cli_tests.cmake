@@ -38,3 +38,9 @@ add_test(NAME smoke.bond_tension_crack_log
                  "-DBROKEN_BONDS_REGEX=^7\\.15e-06,715,0,1,0\\.001002[45][0-9]*,0,tensile,100[01][0-9][0-9](\\.[0-9]+)?,0$"
                  -P ${_cli_dir}/check_example.cmake)
 set_tests_properties(smoke.bond_tension_crack_log PROPERTIES LABELS smoke TIMEOUT 120)
+
+# `rockdem sweep`: a table, its JSON and a plot of force against the swept rake angle.
+add_test(NAME cli.sweep_cutting
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rockdem> -DSCENARIO=${PROJECT_SOURCE_DIR}/examples/cutting_2d.toml
+                 -DOUT=${_cli_out}/sweep_cutting -P ${_cli_dir}/check_sweep.cmake)
+set_tests_properties(cli.sweep_cutting PROPERTIES LABELS cli TIMEOUT 300)
