@@ -2,11 +2,11 @@
 # Validation of the paper's 2D cutting case (issue 5): the built-in paper-cutting run, its spread over
 # specimen seeds, its sensitivity to the time step, and a sweep of rake angle and depth of cut against
 # Evans (1) and Nishimatsu (2). Long: about 5-15 minutes on one core. Results: runs/validation-cutting/.
-#   bash validation/cutting_2d.sh [seeds|timestep|sweep|all]
+#   bash validation/cutting_2d.sh [seeds|calibrated|timestep|sweep|all]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 what=${1:-all}
-bin=./build/rockdem
+bin=${ROCKDEM_BIN:-./build/rockdem}
 [ -x "$bin" ] || bash scripts/build.sh
 out=runs/validation-cutting
 mkdir -p "$out"
@@ -40,15 +40,28 @@ if [ "$what" = seeds ] || [ "$what" = all ]; then
   done
   summarise "${dirs[@]}" | tee "$out/seeds.md"
 fi
+if [ "$what" = calibrated ] || [ "$what" = all ]; then
+  # The same case on the calibrated sandstone (examples/materials/calibrated_sandstone_2d.toml).
+  dirs=()
+  for seed in 1 2 3 4 5; do
+    "$bin" run examples/cutting_2d_calibrated.toml --quiet --out "$out/calibrated-seed$seed" --set specimen.seed=$seed
+    dirs+=("$out/calibrated-seed$seed")
+  done
+  summarise "${dirs[@]}" | tee "$out/calibrated.md"
+fi
 if [ "$what" = timestep ] || [ "$what" = all ]; then
+  # Halving the time step (safety 0.8 -> 0.4 of the critical estimate), on the paper's rock and the calibrated one.
   for safety in 0.8 0.4; do
     "$bin" run paper-cutting --quiet --out "$out/safety$safety" --set simulation.time_step_safety=$safety
+    "$bin" run examples/cutting_2d_calibrated.toml --quiet --out "$out/calibrated-safety$safety" \
+        --set simulation.time_step_safety=$safety
   done
   summarise "$out/safety0.8" "$out/safety0.4" | tee "$out/timestep.md"
+  summarise "$out/calibrated-safety0.8" "$out/calibrated-safety0.4" | tee -a "$out/timestep.md"
 fi
 if [ "$what" = sweep ] || [ "$what" = all ]; then
-  "$bin" sweep paper-cutting --quiet --out "$out/sweep-rake" --vary scenario.rake_angle_deg=-10,0,10,20,30,40
-  "$bin" sweep paper-cutting --quiet --out "$out/sweep-depth" --vary scenario.depth=0.005,0.01,0.02,0.03,0.04 \
+  "$bin" sweep examples/cutting_2d_calibrated.toml --quiet --out "$out/sweep-rake" --vary scenario.rake_angle_deg=-10,0,10,20,30,40
+  "$bin" sweep examples/cutting_2d_calibrated.toml --quiet --out "$out/sweep-depth" --vary scenario.depth=0.005,0.01,0.02,0.03,0.04 \
       --set scenario.cut_length=0.035
   python3 - "$out" <<'PY'
 import csv, sys

@@ -5,9 +5,9 @@
 # micro-parameters and one variation at a time, reads the figures from each run's summary.json and prints
 # markdown tables. It measures; it does not tune anything.
 #
-#   validation/lab_tests.sh [GROUP ...]     groups: count seed stiffness strength gap rate (default: all)
+#   validation/lab_tests.sh [GROUP ...]     groups: count seed stiffness strength gap rate heterogeneity (default: all)
 #
-# Environment: BUILD (default build-f), OUT (default /tmp/rockdem-lab-tests), THREADS (default 1).
+# Environment: BUILD (default build-f; or ROCKDEM=<program> to use that one, unbuilt), OUT (default /tmp/rockdem-lab-tests), THREADS (default 1).
 # A run whose summary.json already exists in OUT is not run again (delete OUT to start afresh).
 # Wall time on one core: about 10 minutes for all groups (compression ~15-25 s, Brazilian ~20 s, tension ~3 s).
 set -euo pipefail
@@ -17,13 +17,17 @@ BUILD=${BUILD:-$ROOT/build-f}
 OUT=${OUT:-/tmp/rockdem-lab-tests}
 THREADS=${THREADS:-1}
 GROUPS_WANTED=("$@")
-[ ${#GROUPS_WANTED[@]} -eq 0 ] && GROUPS_WANTED=(count seed stiffness strength gap rate)
+[ ${#GROUPS_WANTED[@]} -eq 0 ] && GROUPS_WANTED=(count seed stiffness strength gap rate heterogeneity)
 
-if [ ! -f "$BUILD/build.ninja" ] && [ ! -f "$BUILD/Makefile" ]; then
-    cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+if [ -n "${ROCKDEM:-}" ]; then
+    :  # a given program (e.g. a copy that later builds do not touch)
+else
+    if [ ! -f "$BUILD/build.ninja" ] && [ ! -f "$BUILD/Makefile" ]; then
+        cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+    fi
+    cmake --build "$BUILD" --target rockdem >/dev/null
+    ROCKDEM="$BUILD/rockdem"
 fi
-cmake --build "$BUILD" --target rockdem >/dev/null
-ROCKDEM="$BUILD/rockdem"
 mkdir -p "$OUT/files"
 
 want() { local g; for g in "${GROUPS_WANTED[@]}"; do [ "$g" = "$1" ] && return 0; done; return 1; }
@@ -82,6 +86,13 @@ if want gap; then
 fi
 if want rate; then
     for v in 0.025 0.1; do run_case "speed-$v" "compression tension" "" --set scenario.loading_speed=$v; done
+fi
+if want heterogeneity; then
+    run_case count-2100 "compression tension" "" --set specimen.count=2100
+    for m in 10 3; do
+        run_case "weibull-$m" "compression tension" "" --set 'bonding.strength_distribution="weibull"' \
+            --set bonding.weibull_modulus=$m
+    done
 fi
 
 python3 - "$OUT" "${GROUPS_WANTED[@]}" <<'EOF'
@@ -151,6 +162,9 @@ if "strength" in groups:
                                                     ("R_n = 1 MN/m, R_t = 0.1 MN/m (swapped)", "strength-swapped")])
 if "gap" in groups:
     table("Bonding gap tolerance (2100 discs, seed 1)", [("gap 0", "gap-0"), ("gap 1e-5 m (default, 0.01 r_min)", "count-2100"), ("gap 5e-5 m", "gap-5e-5")])
+if "heterogeneity" in groups:
+    table("Bond strength heterogeneity: Weibull factor on R_n and R_t, mean 1 (2100 discs, seed 1)",
+          [("uniform (paper)", "count-2100"), ("Weibull m = 10 (cv 0.12)", "weibull-10"), ("Weibull m = 3 (cv 0.36)", "weibull-3")])
 if "rate" in groups:
     rows = table("Loading speed of each platen (2100 discs, seed 1)", [("0.025 m/s", "speed-0.025"), ("0.05 m/s (default)", "count-2100"), ("0.1 m/s", "speed-0.1")])
     d = {n: r for n, r in rows}
