@@ -12,6 +12,7 @@ add_executable(rockdem_tests
   engine/test_conservation.cpp        # P12, P13
   engine/test_damping.cpp             # P14, P15
   engine/test_determinism.cpp         # bitwise identical for any thread count
+  engine/test_mesh_contact.cpp        # spheres on triangle meshes: shared edges and vertices
   contact/test_bond_breakage.cpp      # P8, P9
   neighbour/test_cell_grid.cpp        # P16
   geometry/test_wall.cpp

@@ -591,32 +591,109 @@ void World<D>::compute_contact_forces() {
     breaks_this_step_ = breaks;
 }
 
+// Contacts with the triangles of one mesh wall: the spot tolerance of the ownership rule (same_mesh_spot), as a
+// fraction of the particle radius. Far above the rounding of a point on a shared edge (1e-16 of the
+// coordinates), far below any feature of a tool.
+constexpr real kMeshSpotTolerance = 1e-6;
+
 template <int D>
 void World<D>::compute_wall_contact_forces() {
-    const auto& x = particles.position;
-    const auto& v = particles.velocity;
-    const auto& w = particles.angular_velocity;
-    const auto& r = particles.radius;
+    // Grows only when the list grew at a rebuild; no allocation in a step otherwise.
+    if (wall_touch_.size() < wall_contacts.size()) wall_touch_.resize(wall_contacts.size());
+    const Index n = particles.size();
     const long count = long(wall_contacts.size());
+    // One particle's wall contacts on one thread: the mesh ownership rule and the spring handover read and
+    // write several slots of the same particle, never those of another one.
 #pragma omp parallel for schedule(static) if (count >= kMinParallelItems)
-    for (long kk = 0; kk < count; ++kk) {
-        const std::size_t k = std::size_t(kk);
-        const Index i = wall_contacts.i[k], q = wall_contacts.j[k];
+    for (Index p = 0; p < n; ++p) compute_wall_contacts_of_particle(p);
+}
+
+template <int D>
+void World<D>::compute_wall_contacts_of_particle(Index i) {
+    const Index first = wall_adjacency_start_[i], last = wall_adjacency_start_[i + 1];
+    if (first == last) return;
+    const Vec<D> x = particles.position[i];
+    const Vec<D> v = particles.velocity[i];
+    const Spin<D> w = particles.angular_velocity[i];
+    const real r = particles.radius[i];
+
+    // 1. Each candidate on its own: closest point, distance, touching.
+    for (Index s = first; s < last; ++s) {
+        const std::size_t k = std::size_t(wall_adjacency_[s]);
+        const Index q = wall_contacts.j[k];
         const auto& pr = primitives[q];
-        const auto& wall = walls[pr.wall];
         ClosestPoint<D> cp;
-        const bool active = closest_point_on_primitive(q, x[i], cp);
-        ContactGeometry<D> g;
-        g.contact_distance = r[i];
+        const bool allowed = closest_point_on_primitive(q, x, cp);  // 2D: the shared-vertex rule of polylines
+        WallTouch& t = wall_touch_[k];
+        t.point = cp.point;
+        t.feature = cp.feature;
         if (pr.kind == PrimitiveKind::Plane) {
-            g.distance = dot(x[i] - pr.vertex[0], pr.normal);
-            g.normal = -pr.normal;
+            t.distance = dot(x - pr.vertex[0], pr.normal);
+            t.normal = -pr.normal;
         } else {
-            const Vec<D> d = cp.point - x[i];
-            g.distance = norm(d);
-            g.normal = g.distance > 0 ? d / g.distance : Vec<D>{};
+            const Vec<D> d = cp.point - x;
+            t.distance = norm(d);
+            t.normal = t.distance > 0 ? d / t.distance : Vec<D>{};
         }
-        if (!active || g.distance >= g.contact_distance || (g.distance <= 0 && pr.kind != PrimitiveKind::Plane)) {
+        t.active = allowed && t.distance < r && (t.distance > 0 || pr.kind == PrimitiveKind::Plane);
+    }
+
+    if constexpr (D == 3) {
+        // 2. Ownership on triangle meshes: an edge or vertex contact yields to a contact at the same spot
+        // with another triangle of the same wall (mesh_contact_yields). Each slot decides from the others'
+        // geometry alone, not from their decisions, so the order of this loop does not matter.
+        const real tolerance = kMeshSpotTolerance * r;
+        auto touch = [&](std::size_t k) {
+            const WallTouch& t = wall_touch_[k];
+            return MeshTouch{wall_contacts.j[k], t.point, t.feature, t.distance};
+        };
+        auto is_triangle = [&](std::size_t k) { return primitives[wall_contacts.j[k]].kind == PrimitiveKind::Triangle; };
+        auto same_wall = [&](std::size_t a, std::size_t b) {
+            return primitives[wall_contacts.j[a]].wall == primitives[wall_contacts.j[b]].wall;
+        };
+        for (Index s = first; s < last; ++s) {
+            const std::size_t k = std::size_t(wall_adjacency_[s]);
+            if (!wall_touch_[k].active || wall_touch_[k].feature == Feature::Face || !is_triangle(k)) continue;
+            const MeshTouch c = touch(k);
+            for (Index s2 = first; s2 < last; ++s2) {
+                const std::size_t o = std::size_t(wall_adjacency_[s2]);
+                if (o == k || !is_triangle(o) || !same_wall(k, o)) continue;
+                if (mesh_contact_yields(c, primitives[c.primitive].vertex, touch(o), primitives[wall_contacts.j[o]].vertex,
+                                        tolerance)) {
+                    wall_touch_[k].active = false;
+                    break;
+                }
+            }
+        }
+        // 3. Spring handover: a contact that starts this step (not touching in the last one) at the same spot
+        // as a contact of the same wall that touched in the last step and has now stopped (it yielded, the
+        // particle having slid across an edge or vertex) takes over that contact's tangential spring and
+        // state, so that the tangential force goes on without a jump. Each spring goes to one new owner.
+        for (Index s = first; s < last; ++s) {
+            const std::size_t k = std::size_t(wall_adjacency_[s]);
+            if (!wall_touch_[k].active || (wall_contacts.state[k] & kTouching) || !is_triangle(k)) continue;
+            const MeshTouch c = touch(k);
+            for (Index s2 = first; s2 < last; ++s2) {
+                const std::size_t a = std::size_t(wall_adjacency_[s2]);
+                if (a == k || wall_touch_[a].active || !(wall_contacts.state[a] & kTouching) || !is_triangle(a) ||
+                    !same_wall(k, a))
+                    continue;
+                if (!same_mesh_spot(touch(a), primitives[wall_contacts.j[a]].vertex, c, primitives[c.primitive].vertex,
+                                    tolerance))
+                    continue;
+                wall_contacts.shear_displacement[k] = wall_contacts.shear_displacement[a];
+                wall_contacts.state[k] = wall_contacts.state[a];
+                wall_contacts.state[a] = std::uint8_t(wall_contacts.state[a] & ~kTouching);  // given away
+                break;
+            }
+        }
+    }
+
+    // 4. The contact law, Eqs. (12)-(14), for the contacts that touch and own their spot.
+    for (Index s = first; s < last; ++s) {
+        const std::size_t k = std::size_t(wall_adjacency_[s]);
+        const WallTouch& t = wall_touch_[k];
+        if (!t.active) {
             wall_contacts.state[k] = std::uint8_t(wall_contacts.state[k] & ~(kTouching | kFresh));
             wall_contacts.shear_displacement[k] = Vec<D>{};
             wall_contacts.normal_force[k] = 0;
@@ -626,11 +703,16 @@ void World<D>::compute_wall_contact_forces() {
             wall_contacts.energy[k] = 0;
             continue;
         }
+        const auto& wall = walls[primitives[wall_contacts.j[k]].wall];
+        ContactGeometry<D> g;
+        g.contact_distance = r;
+        g.distance = t.distance;
+        g.normal = t.normal;
         const real overlap = g.contact_distance - g.distance;
-        const Vec<D> point = x[i] + (r[i] - 0.5 * overlap) * g.normal;
-        const Vec<D> arm_i = point - x[i];
+        const Vec<D> point = x + (r - 0.5 * overlap) * g.normal;
+        const Vec<D> arm_i = point - x;
         const Vec<D> wall_velocity = wall.velocity + cross(wall.angular_velocity, point - wall.centre);
-        const Vec<D> relative_velocity = wall_velocity - (v[i] + cross(w[i], arm_i));
+        const Vec<D> relative_velocity = wall_velocity - (v + cross(w, arm_i));
         const Vec<D> tangential_velocity = relative_velocity - dot(relative_velocity, g.normal) * g.normal;
         g.tangential_increment = tangential_velocity * dt_;
         std::uint8_t new_state = wall_contacts.state[k];

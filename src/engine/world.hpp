@@ -122,6 +122,7 @@ private:
     void update_neighbour_list(bool force_rebuild = false);
     void compute_contact_forces();
     void compute_wall_contact_forces();
+    void compute_wall_contacts_of_particle(Index p);
     void collect_breakage_events();
     void gather_forces_per_particle();
     void gather_forces_per_wall();
@@ -150,6 +151,16 @@ private:
     // 2k for particle pair k with p as i, 2k+1 with p as j; then wall pairs in wall_adjacency_.
     std::vector<Index> adjacency_start_, adjacency_;
     std::vector<Index> wall_adjacency_start_, wall_adjacency_;
+    /// This step's geometry of one wall-contact slot (compute_wall_contact_forces): recomputed every step,
+    /// never part of the saved state.
+    struct WallTouch {
+        Vec<D> point{};             ///< closest point of the primitive to the particle centre [m]
+        Vec<D> normal{};            ///< unit vector from the centre towards the wall
+        real distance = 0;          ///< centre to the wall [m] (signed for a plane)
+        Feature feature = Feature::Face;
+        bool active = false;        ///< touching, and the owner of its spot (shared vertices and edges)
+    };
+    std::vector<WallTouch> wall_touch_;  ///< per wall-contact slot
     std::vector<std::uint8_t> break_mode_;   ///< per particle pair: BreakMode of this step
     std::vector<real> break_normal_force_, break_shear_force_;
     long breaks_this_step_ = 0;

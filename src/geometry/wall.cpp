@@ -26,6 +26,29 @@ ClosestPoint<3> closest_point_on_triangle(const Vec3& p, const Vec3& a, const Ve
     return {a + (vb * denom) * ab + (vc * denom) * ac, Feature::Face};
 }
 
+real distance2_to_triangle(const Vec3& p, const std::array<Vec3, 3>& t) {
+    return norm2(closest_point_on_triangle(p, t[0], t[1], t[2]).point - p);
+}
+
+bool same_mesh_spot(const MeshTouch& a, const std::array<Vec3, 3>& a_triangle, const MeshTouch& b,
+                    const std::array<Vec3, 3>& b_triangle, real tolerance) {
+    // Both directions: a point on a shared edge computed from one triangle lies on the other only to
+    // rounding, and the relation must be symmetric for "exactly one is kept" to hold.
+    const real tol2 = tolerance * tolerance;
+    return distance2_to_triangle(a.point, b_triangle) <= tol2 || distance2_to_triangle(b.point, a_triangle) <= tol2;
+}
+
+bool mesh_contact_yields(const MeshTouch& c, const std::array<Vec3, 3>& c_triangle, const MeshTouch& other,
+                         const std::array<Vec3, 3>& other_triangle, real tolerance) {
+    if (c.feature == Feature::Face || other.primitive == c.primitive) return false;
+    if (!same_mesh_spot(c, c_triangle, other, other_triangle, tolerance)) return false;
+    // A face holding c's point is as close as c up to the tolerance (its closest point is the minimum over
+    // a triangle that contains c's point), so it wins without a distance comparison that rounding could
+    // tip; between edge and vertex contacts (distance, primitive) is a strict total order.
+    if (other.feature == Feature::Face) return true;
+    return other.distance < c.distance || (other.distance == c.distance && other.primitive < c.primitive);
+}
+
 Vec2 rotate(const Vec2& v, real angle) {
     const real cs = std::cos(angle), sn = std::sin(angle);
     return Vec2{{cs * v[0] - sn * v[1], sn * v[0] + cs * v[1]}};

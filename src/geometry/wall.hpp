@@ -5,6 +5,8 @@
 // particles exert on it (the measured platen or cutting force).
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -64,6 +66,31 @@ inline ClosestPoint<D> closest_point_on_segment(const Vec<D>& p, const Vec<D>& a
 
 /// Closest point of triangle a-b-c to p (Voronoi regions of the vertices, edges and face).
 ClosestPoint<3> closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+
+/// One particle's contact with one triangle of a mesh at one step: what the ownership rule compares.
+struct MeshTouch {
+    Index primitive = 0;             ///< the triangle (index into World::primitives)
+    Vec3 point{};                    ///< its closest point to the particle centre [m]
+    Feature feature = Feature::Face; ///< face, edge or vertex region of that point
+    real distance = 0;               ///< centre to `point` [m]
+};
+
+/// Distance of a contact point to a triangle, squared [m^2].
+real distance2_to_triangle(const Vec3& p, const std::array<Vec3, 3>& triangle);
+
+/// Two contacts of one particle with two triangles of one wall describe the same spot of the surface when the
+/// closest point of either lies on the other triangle, within `tolerance` [m] (a shared edge or vertex, found
+/// from the coordinates alone: a triangle soup from STL needs no topology).
+bool same_mesh_spot(const MeshTouch& a, const std::array<Vec3, 3>& a_triangle, const MeshTouch& b,
+                    const std::array<Vec3, 3>& b_triangle, real tolerance);
+
+/// The ownership rule of triangle meshes (docs/method.md, "Walls and tools"): a contact at an edge or vertex
+/// of its triangle (feature != Face) yields to a contact at the same spot with another triangle of the same
+/// wall that is a face contact, or is closer to the centre, or is equally close and lower-numbered. A face
+/// contact never yields. Among contacts at one spot exactly one is kept (a face contact, else the minimum of
+/// (distance, primitive)), so a shared edge or vertex is felt once.
+bool mesh_contact_yields(const MeshTouch& c, const std::array<Vec3, 3>& c_triangle, const MeshTouch& other,
+                         const std::array<Vec3, 3>& other_triangle, real tolerance);
 
 /// Move a primitive rigidly: rotate by `rotation` about `centre`, then translate by `shift`.
 void move_primitive(WallPrimitive<2>& w, const Vec2& centre, real rotation, const Vec2& shift);
