@@ -69,7 +69,9 @@ TriangleMesh read_ascii(const std::string& path, const std::string& data, real s
     bool in_loop = false;
     while (in >> word) {
         if (word == "outer") {
-            in >> word;  // "loop"
+            if (!(in >> word) || word != "loop")
+                throw InputError(path, "", fmt::format("facet {}: 'outer' is not followed by 'loop'", m.triangles.size()));
+            if (in_loop) throw InputError(path, "", fmt::format("facet {}: a loop opens inside a loop", m.triangles.size()));
             in_loop = true;
             vertex = 0;
         } else if (word == "vertex") {
@@ -77,11 +79,18 @@ TriangleMesh read_ascii(const std::string& path, const std::string& data, real s
             for (int k = 0; k < 3; ++k) {
                 std::string num;
                 if (!(in >> num)) throw InputError(path, "", fmt::format("facet {}: the file ends inside a vertex", m.triangles.size()));
+                // The whole token must be the number ("1.5abc" is not 1.5); "nan" and "inf" parse and are
+                // refused by check_triangle as non-finite.
+                std::size_t used = 0;
+                real value = 0;
                 try {
-                    tri[std::size_t(vertex)][k] = std::stod(num) * scale;
+                    value = std::stod(num, &used);
                 } catch (const std::exception&) {
-                    throw InputError(path, "", fmt::format("facet {}: '{}' is not a number", m.triangles.size(), num));
+                    used = 0;
                 }
+                if (used == 0 || used != num.size())
+                    throw InputError(path, "", fmt::format("facet {}: '{}' is not a number", m.triangles.size(), num));
+                tri[std::size_t(vertex)][k] = value * scale;
             }
             ++vertex;
         } else if (word == "endloop") {
@@ -103,19 +112,29 @@ TriangleMesh read_stl(const std::string& path, real scale) {
     std::stringstream ss;
     ss << in.rdbuf();
     const std::string data = ss.str();
+    if (data.empty()) throw InputError(path, "", "the STL file is empty");
     TriangleMesh m;
     bool binary = false;
+    std::uint32_t count = 0;
     if (data.size() >= 84) {
-        std::uint32_t count = 0;
         std::memcpy(&count, data.data() + 80, 4);
         binary = data.size() == 84 + 50 * std::size_t(count);
     }
+    // Binary STL headers may begin with "solid" too; a text file holds no NUL bytes.
+    const bool text = data.compare(0, 5, "solid") == 0 && data.find('\0') == std::string::npos;
     if (binary) {
         m = read_binary(path, data, scale);
-    } else if (data.compare(0, 5, "solid") == 0) {
+    } else if (text) {
         m = read_ascii(path, data, scale);
+    } else if (data.size() < 84) {
+        throw InputError(path, "", fmt::format("{} bytes: too short for binary STL (an 80-byte header, a 4-byte triangle "
+                                               "count, 50 bytes per triangle) and not ASCII STL (starts with 'solid')",
+                                               data.size()));
     } else {
-        throw InputError(path, "", "neither ASCII STL (starts with 'solid') nor binary STL of a consistent size (truncated?)");
+        throw InputError(path, "", fmt::format("binary STL whose header gives {} triangles ({} bytes) but the file has {} "
+                                               "bytes: truncated, or a wrong triangle count (and not ASCII STL, which "
+                                               "starts with 'solid')",
+                                               count, 84 + 50 * std::size_t(count), data.size()));
     }
     if (m.triangles.empty()) throw InputError(path, "", "the STL file holds no triangles");
     return m;

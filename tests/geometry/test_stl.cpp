@@ -3,7 +3,10 @@
 
 #include <cmath>
 #include <filesystem>
+#include <cstring>
 #include <fstream>
+#include <iterator>
+#include <limits>
 #include <numbers>
 
 #include "core/error.hpp"
@@ -73,8 +76,88 @@ TEST(Stl, MalformedFilesAreClearErrors) {
     degenerate.replace(degenerate.find("0 1 0"), 5, "0 0 0");
     EXPECT_NE(message(degenerate).find("degenerate"), std::string::npos);
     EXPECT_NE(message("solid empty\nendsolid empty\n").find("no triangles"), std::string::npos);
-    EXPECT_NE(message(std::string(120, '\x01')).find("neither ASCII"), std::string::npos);
+    EXPECT_NE(message(std::string(120, '\x01')).find("not ASCII STL"), std::string::npos);
     EXPECT_THROW(read_stl("/nonexistent/tool.stl"), InputError);
+}
+
+namespace {
+/// A binary STL of the tetrahedron's two facets, as bytes.
+std::string tetra_binary() {
+    const std::string path = (std::filesystem::temp_directory_path() / "rockdem_test_bin_src.stl").string();
+    write_stl(path, read_stl(temp_file("bin_src_ascii.stl", kTetra)));
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+}
+/// The InputError of reading `content`: its message, and that it names the file.
+std::string error_of(const std::string& content, const std::string& name = "bad2.stl") {
+    const std::string path = temp_file(name, content);
+    try {
+        read_stl(path);
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.file(), path);
+        return e.reason();
+    }
+    return "no error";
+}
+bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+}  // namespace
+
+TEST(Stl, MalformedBinaryFilesAreClearErrors) {
+    const std::string good = tetra_binary();
+    ASSERT_EQ(good.size(), 84u + 2u * 50u);
+    ASSERT_EQ(read_stl(temp_file("good.stl", good)).triangles.size(), 2u);
+    // Truncated in the last record: the header's count and the size disagree, and both are named.
+    const std::string truncated = error_of(good.substr(0, good.size() - 7));
+    EXPECT_TRUE(has(truncated, "2 triangles (184 bytes)") && has(truncated, "177 bytes") && has(truncated, "truncated"))
+        << truncated;
+    // A wrong triangle count in the header, too high and too low.
+    std::string three = good;
+    three[80] = 3;
+    EXPECT_TRUE(has(error_of(three), "3 triangles (234 bytes)") && has(error_of(three), "wrong triangle count"));
+    std::string one = good;
+    one[80] = 1;
+    EXPECT_TRUE(has(error_of(one), "1 triangles (134 bytes) but the file has 184 bytes"));
+    // Shorter than a header, and empty.
+    EXPECT_TRUE(has(error_of(good.substr(0, 50)), "50 bytes: too short for binary STL"));
+    EXPECT_TRUE(has(error_of(""), "empty"));
+    // A NaN or an infinity in a vertex (the second facet's first vertex, x).
+    for (float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
+        std::string nan = good;
+        std::memcpy(nan.data() + 84 + 50 + 12, &bad, 4);
+        EXPECT_TRUE(has(error_of(nan), "triangle 1 has a non-finite coordinate")) << error_of(nan);
+    }
+    // A binary header that begins with "solid" (some exporters write one) is still read as binary; cut short,
+    // it is a binary error, not an ASCII one.
+    std::string solid = good;
+    solid.replace(0, 5, "solid");
+    EXPECT_EQ(read_stl(temp_file("solid_bin.stl", solid)).triangles.size(), 2u);
+    EXPECT_TRUE(has(error_of(solid.substr(0, 150)), "truncated")) << error_of(solid.substr(0, 150));
+    // A degenerate facet.
+    std::string flat = good;
+    std::memcpy(flat.data() + 84 + 12 + 12, flat.data() + 84 + 12, 12);  // vertex 1 := vertex 0
+    EXPECT_TRUE(has(error_of(flat), "triangle 0 is degenerate"));
+}
+
+TEST(Stl, MalformedAsciiFilesAreClearErrors) {
+    auto with = [](const std::string& from, const std::string& to) {
+        std::string s = kTetra;
+        s.replace(s.find(from), from.size(), to);
+        return s;
+    };
+    EXPECT_TRUE(has(error_of(with("0 1 0", "0 1.5abc 0")), "facet 0: '1.5abc' is not a number"));
+    EXPECT_TRUE(has(error_of(with("0 1 0", "0 - 0")), "'-' is not a number"));
+    EXPECT_TRUE(has(error_of(with("0 1 0", "0 1e999 0")), "'1e999' is not a number"));
+    EXPECT_TRUE(has(error_of(with("0 1 0", "0 nan 0")), "triangle 0 has a non-finite coordinate"));
+    EXPECT_TRUE(has(error_of(with("0 0 1\n", "-inf 0 1\n")), "triangle 1 has a non-finite coordinate"));
+    EXPECT_TRUE(has(error_of(with("outer loop", "outer lop")), "'outer' is not followed by 'loop'"));
+    EXPECT_TRUE(has(error_of(with("  vertex 1 0 0\n endloop", " endloop")), "facet 0 has 2 vertices, not 3"));
+    EXPECT_TRUE(has(error_of(with("  vertex 1 0 0\n", "  vertex 1 0 0\n  vertex 1 1 1\n")),
+                    "'vertex' outside a 3-vertex loop"));
+    std::string cut = kTetra;
+    cut.resize(cut.find("0 1 0") + 2);
+    EXPECT_TRUE(has(error_of(cut), "the file ends inside a vertex")) << error_of(cut);
+    EXPECT_TRUE(has(error_of("solid\n"), "no triangles"));
+    EXPECT_TRUE(has(error_of("hello"), "5 bytes: too short for binary STL"));
 }
 
 TEST(Stl, ConicalPickHasItsTipAndCone) {
