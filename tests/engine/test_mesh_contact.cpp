@@ -271,6 +271,9 @@ TEST(MeshContact, SphereInAConcaveCornerFeelsBothFacesAsAlone) {
         EXPECT_LE(norm(f_floor - v3(0, 0, kK * d2)), 1e-9 * kK * d2);
         EXPECT_LE(norm(f_wall - v3(kK * d1, 0, 0)), 1e-9 * kK * d1);
         EXPECT_LE(norm(f - (f_floor + f_wall)), 1e-12 * kK * d2) << "y " << y;
+        std::printf("[ measured ] concave corner, y = %.4g r: %zu contacts, |F - F_floor - F_wall|/(k d2) %.3g, "
+                    "|F_floor - k d2|/(k d2) %.3g\n",
+                    y / kR, n_corner, norm(f - (f_floor + f_wall)) / (kK * d2), norm(f_floor - v3(0, 0, kK * d2)) / (kK * d2));
     }
 }
 
@@ -304,12 +307,12 @@ TEST(MeshContact, TangentialSpringCarriesAcrossTheDiagonal) {
     }
     ASSERT_EQ(owners.size(), 2u) << "the sphere must cross from one triangle to the other";
     ASSERT_LT(std::abs(previous), mu * kK * kDelta) << "the test must stay below the Coulomb limit";
-    EXPECT_LE(worst_ramp, 1e-6);                    // of one step's increment k_t v dt
+    EXPECT_LE(worst_ramp, 1e-9);  // of one step's increment k_t v dt
     EXPECT_LE(worst_normal, 1e-9);
-    EXPECT_NEAR(smallest_step, kK * v * kDt, 1e-6 * kK * v * kDt);
-    EXPECT_NEAR(largest_step, kK * v * kDt, 1e-6 * kK * v * kDt);
-    std::printf("[ measured ] friction across the diagonal: ramp error %.3g of k v dt, step change %.9g..%.9g of k v dt\n",
-                worst_ramp, smallest_step / (kK * v * kDt), largest_step / (kK * v * kDt));
+    EXPECT_NEAR(smallest_step, kK * v * kDt, 1e-9 * kK * v * kDt);
+    EXPECT_NEAR(largest_step, kK * v * kDt, 1e-9 * kK * v * kDt);
+    std::printf("[ measured ] friction across the diagonal: ramp error %.3g of k v dt, step change 1 %+.3g .. 1 %+.3g of k v dt\n",
+                worst_ramp, smallest_step / (kK * v * kDt) - 1, largest_step / (kK * v * kDt) - 1);
 }
 
 // ---- determinism ---------------------------------------------------------------------------------------
