@@ -24,6 +24,7 @@ add_executable(rockdem_tests
   io/test_vtk_writer.cpp
   io/test_picture.cpp
   scenario/test_lab_test.cpp
+  scenario/test_cutting.cpp
   scenario/test_quasi_static.cpp      # A11
   scenario/test_calibration.cpp
   scenario/test_unstable_run.cpp

@@ -497,7 +497,15 @@ SnapshotFrame write_particle_snapshot(const std::string& path, const World<D>& w
         std::stable_sort(order.begin(), order.end(), [&](Index a, Index b) {
             return nearness<D>(p.position[a], ha, va) < nearness<D>(p.position[b], ha, va);
         });
+    // A section (3D): the particles outside the slice are not drawn, nor the cracks that touch them.
+    int depth_axis = 0;
+    if constexpr (D == 3) depth_axis = 3 - ha - va;
+    const bool sliced = D == 3 && options.slice_max > options.slice_min;
+    auto in_slice = [&](Index i) {
+        return !sliced || (p.position[i][depth_axis] >= options.slice_min && p.position[i][depth_axis] <= options.slice_max);
+    };
     for (Index i : order) {
+        if (!in_slice(i)) continue;
         const auto c = px(p.position[i]);
         const double r = p.radius[i] * scale;
         const Rgb& col = colour[i];
@@ -530,6 +538,7 @@ SnapshotFrame write_particle_snapshot(const std::string& path, const World<D>& w
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
     for (const auto& e : world.broken_bonds) {
         if (e.i < 0 || e.i >= n || e.j < 0 || e.j >= n) continue;
+        if (!in_slice(e.i) || !in_slice(e.j)) continue;
         const Vec<D> d = p.position[e.j] - p.position[e.i];
         const double dist = norm(d);
         const double ri = p.radius[e.i], rj = p.radius[e.j];

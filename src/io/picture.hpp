@@ -25,6 +25,9 @@ struct SnapshotOptions {
     /// The view's corners in view coordinates (h, v) [m], used as given when max > min on both axes; by
     /// default the view holds the particles (all but far outliers) and the walls near them.
     std::array<double, 2> window_min{}, window_max{};
+    /// 3D: draw only the particles whose centre lies in [slice_min, slice_max] along the view axis (world
+    /// coordinate [m]), a section through the specimen; used when slice_max > slice_min. Walls are all drawn.
+    double slice_min = 0, slice_max = 0;
 };
 
 /// Where a snapshot put the world: the pixel of the view coordinates (h, v) (the world coordinates along

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <set>
 #include <sstream>
 
@@ -385,6 +386,59 @@ std::unique_ptr<Experiment<D>> read_experiment(TableReader& root, World<D>& w, c
         c.stress_distribution_factor = s.number("stress_distribution_factor", non_negative(""), 1.0);
         c.min_chip_particles = s.integer("min_chip_particles", 1, 1'000'000'000, c.min_chip_particles);
         c.fragment_interval = s.integer("fragment_interval", 1, 1'000'000'000, c.fragment_interval);
+        c.wear_flat = s.number("wear_flat", non_negative("m"), 0.0);
+        // The tool: the 2D profile (extruded over tool_width in 3D), a conical pick or an STL mesh (3D).
+        const std::string tool = s.choice("tool", {"wedge", "pick", "stl"}, "wedge");
+        if (D == 2 && tool != "wedge")
+            s.fail("tool", "\"" + tool + "\" is a 3D mesh tool: use simulation.dimension = 3 (2D has the \"wedge\" profile only)");
+        c.tool = tool == "wedge" ? ToolKind::Wedge : tool == "pick" ? ToolKind::Pick : ToolKind::Stl;
+        auto only_for = [&](const std::string& key, const std::string& kind) {
+            if (tool != kind && s.has(key)) s.fail(key, "is only for tool = \"" + kind + "\" (here tool = \"" + tool + "\")");
+        };
+        for (const char* key : {"pick_tip_angle_deg", "pick_tip_radius", "attack_angle_deg", "pick_length"}) only_for(key, "pick");
+        for (const char* key : {"tool_file", "tool_scale", "tool_orientation_deg"}) only_for(key, "stl");
+        for (const char* key : {"tip_radius", "wear_flat", "clearance_angle_deg"})
+            if (tool != "wedge" && s.has(key))
+                s.fail(key, "shapes the wedge profile only (here tool = \"" + tool + "\"; rake_angle_deg enters only Evans and Nishimatsu)");
+        if constexpr (D == 3) {
+            if (tool == "wedge") c.tool_width = s.number("tool_width", non_negative("m"), 0.0);
+            else only_for("tool_width", "wedge");
+            c.side_walls = s.choice("side_walls", {"frictionless", "none"}, "none") == "frictionless";
+        } else {
+            if (s.has("tool_width")) s.fail("tool_width", "is for 3D: a 2D tool is 1 m wide (forces per metre)");
+            if (s.has("side_walls")) s.fail("side_walls", "is for 3D: 2D is per metre of width and has no sides");
+        }
+        if (tool == "pick") {
+            c.pick_tip_angle = degrees_to_radians(s.number("pick_tip_angle_deg", Range{0, 180, true, true, "deg"}, 80.0));
+            c.pick_tip_radius = s.number("pick_tip_radius", non_negative("m"), 0.0);
+            const real attack = s.number("attack_angle_deg", Range{0, 90, true, true, "deg"}, 50.0);
+            if (!(attack > 0.5 * radians_to_degrees(c.pick_tip_angle)))
+                s.fail("attack_angle_deg",
+                       fmt::format("{:g} deg must exceed half the tip angle ({:g} deg): otherwise the cone's underside dips "
+                                   "below its tip and drags along the cut floor",
+                                   attack, 0.5 * radians_to_degrees(c.pick_tip_angle)));
+            c.attack_angle = degrees_to_radians(attack);
+            // The pick's front generator leans back from the vertical by 90 deg - attack - half tip angle: the
+            // rake angle of Evans (1) and Nishimatsu (2) unless one is given.
+            if (!s.has("rake_angle_deg")) c.rake_angle = 0.5 * std::numbers::pi - c.attack_angle - 0.5 * c.pick_tip_angle;
+            c.pick_length = s.number("pick_length", non_negative("m"), 0.0);
+        } else if (tool == "stl") {
+            std::string path = s.string("tool_file");
+            if (!path.empty() && path[0] != '/' && !root.file().empty())
+                path = (std::filesystem::path(root.file()).parent_path() / path).string();
+            if (!std::filesystem::is_regular_file(path)) s.fail("tool_file", "cannot open the STL file '" + path + "'");
+            const real scale = s.number("tool_scale", positive("(m per file unit)"), 1.0);
+            const Vec3 deg = s.vector<3>("tool_orientation_deg", Vec3{});
+            for (int k = 0; k < 3; ++k)
+                if (!(std::abs(deg[k]) <= 360))
+                    s.fail("tool_orientation_deg", fmt::format("angle {:g} is outside [-360, 360] deg", deg[k]));
+            c.tool_orientation = Vec3{{degrees_to_radians(deg[0]), degrees_to_radians(deg[1]), degrees_to_radians(deg[2])}};
+            try {
+                c.tool_mesh = read_stl(path, scale);
+            } catch (const InputError& err) {
+                s.fail("tool_file", "'" + path + "': " + err.reason());
+            }
+        }
         e = std::make_unique<CuttingTest<D>>(c);
     }
     s.finish();

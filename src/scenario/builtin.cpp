@@ -33,6 +33,27 @@ count = 2100                    # the paper's count: solid fraction ~0.87-0.88, 
 seed = 1
 )";
 
+// The paper's sandstone (E = 14 GPa, sigma_c = 60 MPa, sigma_t = 10 MPa) for spheres of radii 1-1.5 mm at
+// solid fraction 0.6: `rockdem calibrate --dimension 3 --seeds 3 --calibration-seeds 3` (docs/calibration.md,
+// "3D direct (mean of 3, compromise)"). The model cannot reach sigma_c/sigma_t = 6 with direct tension: it
+// gives E = 14.1 GPa, sigma_c = 42.5 MPa, sigma_t = 13.4 MPa, which the cutting scenarios use for Evans (1)
+// and Nishimatsu (2).
+const char* kRock3d = R"(
+[[materials]]
+name = "rock"
+density = 2650.0                # kg/m^3
+translational_damping = 0.2     # alpha^t of Eq. (16), as in the paper
+rotational_damping = 0.2
+
+[[interactions]]
+materials = ["rock", "rock"]
+normal_stiffness = 5.061e7      # k_n [N/m] (calibrated)
+shear_stiffness = 5.061e7       # k_t [N/m]
+friction_coefficient = 0.839    # mu after breakage (the paper's)
+bond_tensile_strength = 125.7   # R_n [N] (calibrated)
+bond_shear_strength = 5028.0    # R_t [N] = 40 R_n
+)";
+
 std::string compose(const std::string& head, const std::string& specimen) { return head + specimen + kPaperRock; }
 
 std::vector<BuiltinScenario> make() {
@@ -119,6 +140,86 @@ radius_max = 0.0015
 solid_fraction = 0.87           # as dense as the paper's square specimen
 seed = 1
 )")});
+    v.push_back({"cutting-3d-wedge",
+                 "3D cutting of a 60 x 15 x 40 mm slab of spheres by a wedge of the slab's width between frictionless side "
+                 "walls: rake 30 deg, depth 12 mm, 4 m/s (compare per unit width with 2D and Evans)",
+                 std::string(R"(# rockdem built-in scenario: cutting-3d-wedge
+# A wedge (the 2D drag-tool profile extruded) as wide as the slab, between frictionless side walls, so that the
+# cut is plane like the 2D case: compare the force per unit width with 2D and with Evans (1).
+[simulation]
+dimension = 3
+time_step = "auto"
+output_interval = 50
+
+[scenario]
+type = "cutting"
+tool = "wedge"                  # tool_width = 0: the slab's full width
+side_walls = "frictionless"
+rake_angle_deg = 30.0
+clearance_angle_deg = 10.0
+depth = 0.012                   # m
+speed = 4.0                     # m/s
+cut_length = 0.025              # m of travel into the slab
+tool_normal_stiffness = 5e7     # k_n^rt [N/m] (20 GPa x 2.5 mm, like the rock's)
+tool_shear_stiffness = 5e7
+tool_friction = 0.3             # mu^rt
+rock_tensile_strength = 13.4e6  # Pa: the calibrated rock's direct tension strength
+rock_compressive_strength = 42.5e6
+
+[output]
+vtk_interval = 2000
+snapshot_times = [0.003, 0.006]
+snapshot_colouring = "bonds"
+
+[specimen]
+material = "rock"
+shape = "box"
+size = [0.06, 0.015, 0.04]      # m: x along the cut, y across (the tool's width), z up
+radius_min = 0.001
+radius_max = 0.0015
+solid_fraction = 0.6            # as calibrated
+seed = 1
+)") + kRock3d});
+    v.push_back({"cutting-3d-pick",
+                 "3D cutting of a 50 x 30 x 30 mm block of spheres by a conical point-attack pick: tip angle 80 deg, "
+                 "tip radius 1.5 mm, attack angle 50 deg, depth 8 mm, 4 m/s",
+                 std::string(R"(# rockdem built-in scenario: cutting-3d-pick
+# A conical point-attack pick cuts a groove into a block of spheres (no side walls: the block is wider than
+# the groove). Forces in N; the side force is the force along y.
+[simulation]
+dimension = 3
+time_step = "auto"
+output_interval = 50
+
+[scenario]
+type = "cutting"
+tool = "pick"
+pick_tip_angle_deg = 80.0       # included angle of the cone
+pick_tip_radius = 0.0015        # m
+attack_angle_deg = 50.0         # axis above the cut surface
+depth = 0.008                   # m
+speed = 4.0                     # m/s
+cut_length = 0.02               # m
+tool_normal_stiffness = 5e7     # N/m
+tool_shear_stiffness = 5e7
+tool_friction = 0.3
+rock_tensile_strength = 13.4e6  # Pa
+rock_compressive_strength = 42.5e6
+
+[output]
+vtk_interval = 2000
+snapshot_times = [0.003]
+snapshot_colouring = "bonds"
+
+[specimen]
+material = "rock"
+shape = "box"
+size = [0.05, 0.03, 0.03]       # m
+radius_min = 0.001
+radius_max = 0.0015
+solid_fraction = 0.6
+seed = 1
+)") + kRock3d});
     return v;
 }
 
@@ -130,6 +231,7 @@ const std::vector<BuiltinScenario>& builtin_scenarios() {
 }
 
 const char* paper_rock_toml() { return kPaperRock; }
+const char* rock_3d_toml() { return kRock3d; }
 
 const BuiltinScenario* find_builtin_scenario(const std::string& name) {
     for (const auto& b : builtin_scenarios())

@@ -18,32 +18,53 @@ namespace rockdem {
 
 namespace {
 
-constexpr int kVertical = 1;  // index into the 2D tool profile (x along the cut, vertical)
+/// Does the ray from x along +z cross triangle t (Moller-Trumbore)? For the inside test of a closed mesh.
+bool ray_up_crosses(const Vec3& x, const std::array<Vec3, 3>& t) {
+    const Vec3 dir{{0, 0, 1}};
+    const Vec3 e1 = t[1] - t[0], e2 = t[2] - t[0];
+    const Vec3 pv = cross(dir, e2);
+    const real det = dot(e1, pv);
+    if (std::abs(det) < 1e-30) return false;
+    const Vec3 tv = x - t[0];
+    const real u = dot(tv, pv) / det;
+    if (u < 0 || u > 1) return false;
+    const Vec3 qv = cross(tv, e1);
+    const real v = dot(dir, qv) / det;
+    if (v < 0 || u + v > 1) return false;
+    return dot(e2, qv) / det > 0;
+}
 
-/// The tool's profile in the cutting plane: tip, up the rake face, across the top, down the back, along the
-/// clearance face back to the tip. Counter-clockwise; the tip rounded by `tip_radius` if given.
-std::vector<Vec2> tool_profile(const CuttingSpec& s, const Vec2& tip, real height) {
+}  // namespace
+
+std::vector<Vec2> cutting_tool_profile(const CuttingSpec& s, const Vec2& tip, real height) {
     const real a = s.rake_angle, g = s.clearance_angle;
     const Vec2 rake_dir{{-std::sin(a), std::cos(a)}};        // from the tip up the rake face
-    const Vec2 clearance_dir{{-std::cos(g), std::sin(g)}};   // from the tip back along the clearance face
+    const Vec2 clearance_dir{{-std::cos(g), std::sin(g)}};   // back and up along the clearance face
+    const Vec2 flat_dir{{-1.0, 0.0}};                        // back along the wear flat, parallel to the cut
+    const Vec2 under_dir = s.wear_flat > 0 ? flat_dir : clearance_dir;  // the face that leaves the tip backwards
+    const Vec2 flat_end = tip + s.wear_flat * flat_dir;
     const real rake_length = height / std::cos(a);
     const real back = height * std::tan(std::max(a, 0.0)) + std::max(2 * s.depth, 0.01);
     const Vec2 top_front = tip + rake_length * rake_dir;
-    const Vec2 bottom_back = tip + (back / std::cos(g)) * clearance_dir;
+    const Vec2 bottom_back = flat_end + (back / std::cos(g)) * clearance_dir;
     const Vec2 top_back{{bottom_back[0], top_front[1]}};
     std::vector<Vec2> pts;
     if (s.tip_radius > 0) {
         // Arc tangent to both faces: centre on the bisector, tangent points at rho / tan(theta) from the tip.
-        const real cos_angle = dot(rake_dir, clearance_dir);
+        const real cos_angle = dot(rake_dir, under_dir);
         const real theta = 0.5 * std::acos(std::clamp(cos_angle, -1.0, 1.0));
-        Vec2 bis = rake_dir + clearance_dir;
+        if (s.wear_flat > 0 && s.tip_radius / std::tan(theta) > s.wear_flat)
+            throw InputError("", "scenario.tip_radius",
+                             fmt::format("a tip radius of {:g} m needs a wear flat of at least {:g} m (wear_flat = {:g} m)",
+                                         s.tip_radius, s.tip_radius / std::tan(theta), s.wear_flat));
+        Vec2 bis = rake_dir + under_dir;
         bis = bis / norm(bis);
         const Vec2 centre = tip + (s.tip_radius / std::sin(theta)) * bis;
-        const Vec2 t_clear = tip + (s.tip_radius / std::tan(theta)) * clearance_dir;
+        const Vec2 t_under = tip + (s.tip_radius / std::tan(theta)) * under_dir;
         const Vec2 t_rake = tip + (s.tip_radius / std::tan(theta)) * rake_dir;
-        real a0 = std::atan2(t_clear[1] - centre[1], t_clear[0] - centre[0]);
+        real a0 = std::atan2(t_under[1] - centre[1], t_under[0] - centre[0]);
         real a1 = std::atan2(t_rake[1] - centre[1], t_rake[0] - centre[0]);
-        if (a1 < a0) a1 += 2 * std::numbers::pi;  // counter-clockwise from the clearance face to the rake face
+        if (a1 < a0) a1 += 2 * std::numbers::pi;  // counter-clockwise from the under face to the rake face
         const int segments = 8;
         for (int k = 0; k <= segments; ++k) {
             const real ang = a0 + (a1 - a0) * k / segments;
@@ -55,8 +76,78 @@ std::vector<Vec2> tool_profile(const CuttingSpec& s, const Vec2& tip, real heigh
     pts.push_back(top_front);
     pts.push_back(top_back);
     pts.push_back(bottom_back);
+    if (s.wear_flat > 0) pts.push_back(flat_end);
     return pts;
 }
+
+Vec3 rotate_about_axes(const Vec3& v, const Vec3& angles) {
+    Vec3 r = rotate(v, Vec3{{angles[0], 0, 0}});
+    r = rotate(r, Vec3{{0, angles[1], 0}});
+    return rotate(r, Vec3{{0, 0, angles[2]}});
+}
+
+Vec3 mesh_tip_point(const TriangleMesh& mesh) {
+    Vec3 best = mesh.triangles.at(0)[0];
+    for (const auto& t : mesh.triangles)
+        for (const Vec3& v : t)
+            if (v[2] < best[2] || (v[2] == best[2] && v[0] > best[0])) best = v;
+    return best;
+}
+
+void place_tool_mesh(TriangleMesh& mesh, const Vec3& angles, const Vec3& tip) {
+    for (auto& t : mesh.triangles)
+        for (Vec3& v : t) v = rotate_about_axes(v, angles);
+    const Vec3 shift = tip - mesh_tip_point(mesh);
+    for (auto& t : mesh.triangles)
+        for (Vec3& v : t) v += shift;
+}
+
+TriangleMesh extruded_profile(const std::vector<Vec2>& profile, real y0, real y1) {
+    auto at = [](const Vec2& p, real y) { return Vec3{{p[0], y, p[1]}}; };
+    TriangleMesh m;
+    const std::size_t n = profile.size();
+    // The sides: for a counter-clockwise profile (x right, z up) these windings face outwards.
+    for (std::size_t k = 0; k < n; ++k) {
+        const Vec2 a = profile[k], b = profile[(k + 1) % n];
+        m.triangles.push_back({at(a, y0), at(b, y1), at(b, y0)});
+        m.triangles.push_back({at(a, y0), at(a, y1), at(b, y1)});
+    }
+    // The two ends, fanned from the centroid (the profile is convex): -y at y0, +y at y1.
+    Vec2 c{};
+    for (const Vec2& p : profile) c += p / real(n);
+    for (std::size_t k = 0; k < n; ++k) {
+        const Vec2 a = profile[k], b = profile[(k + 1) % n];
+        m.triangles.push_back({at(c, y0), at(a, y0), at(b, y0)});
+        m.triangles.push_back({at(c, y1), at(b, y1), at(a, y1)});
+    }
+    return m;
+}
+
+TriangleMesh attack_pick(const CuttingSpec& s, real height) {
+    const real half = 0.5 * s.pick_tip_angle, theta = s.attack_angle;
+    const real length = s.pick_length > 0 ? s.pick_length : height / std::sin(theta);
+    TriangleMesh m = conical_pick(half, s.pick_tip_radius, length);
+    // The generator's axis runs along +z from the tip; turn it about y by -(90 deg - theta), so that it runs
+    // back (-x) and up at theta above the cut surface: (0, 0, 1) -> (-cos theta, 0, sin theta).
+    const Vec3 turn{{0, -(0.5 * std::numbers::pi - theta), 0}};
+    for (auto& t : m.triangles)
+        for (Vec3& v : t) v = rotate(v, turn);
+    return m;
+}
+
+real mesh_width_below(const TriangleMesh& mesh, real level) {
+    real lo = std::numeric_limits<real>::max(), hi = -lo;
+    auto take = [&](const Vec3& p) { lo = std::min(lo, p[1]), hi = std::max(hi, p[1]); };
+    for (const auto& t : mesh.triangles)
+        for (int k = 0; k < 3; ++k) {
+            const Vec3 &a = t[std::size_t(k)], &b = t[std::size_t((k + 1) % 3)];
+            if (a[2] <= level) take(a);
+            if ((a[2] - level) * (b[2] - level) < 0) take(a + ((level - a[2]) / (b[2] - a[2])) * (b - a));
+        }
+    return hi > lo ? hi - lo : 0.0;
+}
+
+namespace {
 
 template <int D>
 Vec<D> lift(const Vec2& p, real across) {
@@ -136,47 +227,104 @@ void CuttingTest<D>::setup(World<D>& world) {
 
     const real height = spec_.tool_height > 0 ? spec_.tool_height : 2 * spec_.depth + 0.01;
     const Vec2 tip{{front_ - gap, top_ - spec_.depth}};
-    const std::vector<Vec2> profile = tool_profile(spec_, tip, height);
-    for (const Vec2& q : profile) {
-        if constexpr (D == 2) outline_.push_back(q);
-        else outline_.push_back(lift<D>(q, 0.5 * (lo_y + hi_y)));
-    }
-    // The tool must start clear of the rock: no particle may overlap the (convex, counter-clockwise) profile.
-    for (Index i = 0; i < p.size(); ++i) {
-        const Vec2 x{{p.position[i][0], p.position[i][up]}};
-        bool inside = true;
-        real distance = std::numeric_limits<real>::max();
-        for (std::size_t k = 0; k < profile.size(); ++k) {
-            const Vec2 a = profile[k], b = profile[(k + 1) % profile.size()];
-            inside = inside && cross(b - a, x - a) > 0;
-            distance = std::min(distance, norm(closest_point_on_segment<2>(x, a, b).point - x));
-        }
-        if (inside || distance < p.radius[i])
-            throw InputError("", "scenario.start_gap",
-                             fmt::format("the tool starts inside the rock (it overlaps particle {}); give a larger start_gap", i));
-    }
     if constexpr (D == 2) {
+        if (spec_.tool != ToolKind::Wedge)
+            throw InputError("", "scenario.tool", "a pick or STL tool is a 3D mesh: use simulation.dimension = 3");
+        if (spec_.side_walls) throw InputError("", "scenario.side_walls", "side walls are for 3D (2D is per metre of width)");
+        const std::vector<Vec2> profile = cutting_tool_profile(spec_, tip, height);
+        outline_ = profile;
+        // The tool must start clear of the rock: no particle may overlap the (convex, counter-clockwise) profile.
+        for (Index i = 0; i < p.size(); ++i) {
+            const Vec2 x{{p.position[i][0], p.position[i][up]}};
+            bool inside = true;
+            real distance = std::numeric_limits<real>::max();
+            for (std::size_t k = 0; k < profile.size(); ++k) {
+                const Vec2 a = profile[k], b = profile[(k + 1) % profile.size()];
+                inside = inside && cross(b - a, x - a) > 0;
+                distance = std::min(distance, norm(closest_point_on_segment<2>(x, a, b).point - x));
+            }
+            if (inside || distance < p.radius[i])
+                throw InputError("", "scenario.start_gap",
+                                 fmt::format("the tool starts inside the rock (it overlaps particle {}); give a larger start_gap", i));
+        }
         tool_ = world.add_polyline("tool", profile, true, tool_material);
+        world.walls[tool_].centre = tip;
     } else {
+        const real mid_y = 0.5 * (lo_y + hi_y);
+        const Vec3 tip3{{tip[0], mid_y, tip[1]}};
+        TriangleMesh mesh;
+        switch (spec_.tool) {
+            case ToolKind::Wedge: {
+                const std::vector<Vec2> profile = cutting_tool_profile(spec_, tip, height);
+                for (const Vec2& q : profile) outline_.push_back(lift<3>(q, mid_y));
+                const real half = spec_.tool_width > 0 ? 0.5 * spec_.tool_width : 0.5 * (hi_y - lo_y) + r_max;
+                mesh = extruded_profile(profile, mid_y - half, mid_y + half);
+                break;
+            }
+            case ToolKind::Pick:
+                mesh = attack_pick(spec_, height);
+                place_tool_mesh(mesh, Vec3{}, tip3);
+                break;
+            case ToolKind::Stl:
+                mesh = spec_.tool_mesh;
+                if (mesh.triangles.empty()) throw InputError("", "scenario.tool_file", "the STL tool has no triangles");
+                place_tool_mesh(mesh, spec_.tool_orientation, tip3);
+                break;
+        }
+        // The tool must start clear of the rock: no sphere may touch the mesh or have its centre inside it
+        // (a ray from the centre along +z crosses a closed mesh an odd number of times).
+        const Vec3 lo = mesh.lower(), hi = mesh.upper();
+        for (Index i = 0; i < p.size(); ++i) {
+            const Vec3& x = p.position[i];
+            const real r = p.radius[i];
+            bool near_box = true;
+            for (int k = 0; k < 3; ++k) near_box = near_box && x[k] > lo[k] - r && x[k] < hi[k] + r;
+            if (!near_box) continue;
+            real distance = std::numeric_limits<real>::max();
+            int crossings = 0;
+            for (const auto& t : mesh.triangles) {
+                distance = std::min(distance, norm(closest_point_on_triangle(x, t[0], t[1], t[2]).point - x));
+                crossings += ray_up_crosses(x, t);
+            }
+            if (distance < r || crossings % 2 == 1)
+                throw InputError("", "scenario.start_gap",
+                                 fmt::format("the tool starts inside the rock (it overlaps sphere {} at ({:.4g}, {:.4g}, {:.4g}) m); "
+                                             "give a larger start_gap or change the tool's shape or orientation",
+                                             i, x[0], x[1], x[2]));
+        }
         std::vector<WallPrimitive<3>> tris;
-        const real y0 = lo_y - r_max, y1 = hi_y + r_max;
-        width_ = y1 - y0;
-        for (std::size_t k = 0; k < profile.size(); ++k) {
-            const Vec2 a = profile[k], b = profile[(k + 1) % profile.size()];
-            WallPrimitive<3> t1, t2;
-            t1.kind = t2.kind = PrimitiveKind::Triangle;
-            t1.vertex = {lift<3>(a, y0), lift<3>(b, y0), lift<3>(b, y1)};
-            t2.vertex = {lift<3>(a, y0), lift<3>(b, y1), lift<3>(a, y1)};
-            tris.push_back(t1), tris.push_back(t2);
+        tris.reserve(mesh.triangles.size());
+        for (const auto& t : mesh.triangles) {
+            WallPrimitive<3> w;
+            w.kind = PrimitiveKind::Triangle;
+            w.vertex = t;
+            tris.push_back(w);
         }
         Wall<3> w;
         w.name = "tool";
         w.material = tool_material;
-        w.centre = lift<3>(tip, 0.5 * (y0 + y1));
+        w.centre = tip3;  // reference point of the moment: the tip
         tool_ = world.add_wall(w, tris);
-        width_ = hi_y - lo_y;  // the rock's width carries the cut
+        // The width that carries the cut: the tool's width at the rock's top, within the specimen.
+        width_ = std::min(mesh_width_below(mesh, top_), hi_y - lo_y);
+        if (!(width_ > 0)) throw InputError("", "scenario.depth", "the tool does not reach into the rock");
+        if (spec_.side_walls) {
+            // Frictionless planes on the two sides: normal force only (k_n^rt; k_t = 0, mu = 0).
+            Material side;
+            side.name = "side_wall";
+            Index side_material = world.find_material("side_wall");
+            if (side_material < 0) side_material = world.add_material(side);
+            ContactParams sc;
+            sc.normal_stiffness = spec_.tool_normal_stiffness;
+            sc.shear_stiffness = 0;
+            sc.friction_coefficient = 0;
+            world.set_interaction(spec_.rock_material, side_material, sc);
+            world.add_plane("side_wall_front", Vec3{{0.5 * (front_ + far_), lo_y, 0.5 * (lo_z + top_)}}, Vec3{{0, 1, 0}},
+                            side_material);
+            world.add_plane("side_wall_back", Vec3{{0.5 * (front_ + far_), hi_y, 0.5 * (lo_z + top_)}}, Vec3{{0, -1, 0}},
+                            side_material);
+        }
     }
-    world.walls[tool_].centre = lift<D>(tip, D == 3 ? 0.5 * (lo_y + hi_y) : 0.0);
     Vec<D> v{};
     v[0] = spec_.speed;
     world.walls[tool_].velocity = v;
@@ -195,12 +343,14 @@ void CuttingTest<D>::after_step(const World<D>& world) {
     const auto& tool = world.walls[tool_];
     cutting_ = -tool.force[0];
     normal_ = tool.force[D - 1];
+    if constexpr (D == 3) side_ = tool.force[1];
     travel_now_ = tool.displacement[0];
     work_ = tool.work;
     time_.push_back(world.time());
     travel_.push_back(travel_now_);
     cutting_force_.push_back(cutting_);
     normal_force_.push_back(normal_);
+    if constexpr (D == 3) side_force_.push_back(side_);
     peak_since_chip_ = std::max(peak_since_chip_, cutting_);
     if (world.step_count() % spec_.fragment_interval == 0) find_chips(world);
     if (travel_now_ >= travel_end_) finished_ = true;
@@ -239,12 +389,17 @@ void CuttingTest<D>::find_chips(const World<D>& world) {
 template <int D>
 std::vector<std::string> CuttingTest<D>::history_columns() const {
     const char* unit = D == 2 ? "N/m" : "N";
-    return {fmt::format("tool_travel [m]"), fmt::format("cutting_force [{}]", unit), fmt::format("normal_force [{}]", unit),
-            fmt::format("tool_work [{}]", D == 2 ? "J/m" : "J"), "chips"};
+    std::vector<std::string> c{fmt::format("tool_travel [m]"), fmt::format("cutting_force [{}]", unit),
+                               fmt::format("normal_force [{}]", unit)};
+    if constexpr (D == 3) c.push_back("side_force [N]");
+    c.push_back(fmt::format("tool_work [{}]", D == 2 ? "J/m" : "J"));
+    c.push_back("chips");
+    return c;
 }
 
 template <int D>
 std::vector<real> CuttingTest<D>::history_values() const {
+    if constexpr (D == 3) return {travel_now_, cutting_, normal_, side_, work_, real(chips_.size())};
     return {travel_now_, cutting_, normal_, work_, real(chips_.size())};
 }
 
@@ -295,6 +450,25 @@ nlohmann::json CuttingTest<D>::results(const World<D>& world) const {
     j["speed"] = spec_.speed;
     j["width"] = width_;
     j["force_unit"] = D == 2 ? "N per metre of tool width" : "N";
+    if constexpr (D == 3) {
+        // The side force (along y): its largest magnitude and its mean over the same window.
+        std::size_t peak_s = 0;
+        real mean_s = 0;
+        for (std::size_t k = 0; k < side_force_.size(); ++k) {
+            if (std::abs(side_force_[k]) > std::abs(side_force_[peak_s])) peak_s = k;
+            if (travel_[k] >= travel_to_contact_) mean_s += side_force_[k];
+        }
+        if (in_rock) mean_s /= real(in_rock);
+        j["peak_side_force"] = side_force_.empty() ? 0.0 : side_force_[peak_s];
+        j["mean_side_force"] = mean_s;
+        j["side_force_note"] = "force on the tool along y; the peak is the value of largest magnitude (signed)";
+        j["tool"] = spec_.tool == ToolKind::Wedge ? "wedge" : spec_.tool == ToolKind::Pick ? "pick" : "stl";
+        j["side_walls"] = spec_.side_walls ? "frictionless" : "none";
+        j["width_note"] = "width = the tool's width at the rock's top surface, at most the specimen's width; *_per_width = force / width [N/m]";
+        for (const char* key : {"peak_cutting_force", "mean_cutting_force", "peak_normal_force", "mean_normal_force",
+                                "peak_side_force", "mean_side_force"})
+            j[std::string(key) + "_per_width"] = j[key].get<double>() / width_;
+    }
     nlohmann::json chips = nlohmann::json::array();
     for (const auto& c : chips_)
         chips.push_back({{"time", c.time}, {"tool_travel", c.tool_travel}, {"particles", c.particles}, {"area", c.area},
@@ -312,10 +486,15 @@ nlohmann::json CuttingTest<D>::results(const World<D>& world) const {
     j["rock_tensile_strength"] = spec_.rock_tensile_strength;
     j["rock_compressive_strength"] = spec_.rock_compressive_strength;
     j["evans_force"] = evans_force();
+    if constexpr (D == 3) j["evans_force_per_width"] = evans_force() / width_;
     const real phi_formula = internal_friction_angle_paper(spec_.rock_compressive_strength, spec_.rock_tensile_strength);
     const real phi_mc = internal_friction_angle_mohr_coulomb(spec_.rock_compressive_strength, spec_.rock_tensile_strength);
     try {
         j["nishimatsu_force"] = nishimatsu_force(phi_formula);
+        if constexpr (D == 3) {
+            j["nishimatsu_force_per_width"] = nishimatsu_force(phi_formula) / width_;
+            j["nishimatsu_force_phi16_per_width"] = nishimatsu_force(degrees_to_radians(16.0)) / width_;
+        }
         j["nishimatsu_friction_angle_deg"] = radians_to_degrees(phi_formula);
         j["nishimatsu_note"] =
             "phi from the paper's formula arctan((sc^2 - st^2)/(4 sc st)) as written; the paper prints 16 deg, which the "
@@ -354,6 +533,13 @@ std::string CuttingTest<D>::result_table(const World<D>& world) const {
                          r["nishimatsu_friction_angle_mohr_coulomb_deg"].get<double>(),
                          r["nishimatsu_force_mohr_coulomb"].get<double>() / 1e6, unit);
     }
+    if constexpr (D == 3) {
+        s += fmt::format("  simulated peak / mean side    {:8.4g} / {:.4g} {}\n", r["peak_side_force"].get<double>() / 1e6,
+                         r["mean_side_force"].get<double>() / 1e6, unit);
+        s += fmt::format("  per unit width ({:.4g} mm): peak / mean cutting {:.4g} / {:.4g} MN/m, Evans {:.4g} MN/m\n",
+                         width_ * 1e3, r["peak_cutting_force_per_width"].get<double>() / 1e6,
+                         r["mean_cutting_force_per_width"].get<double>() / 1e6, r["evans_force_per_width"].get<double>() / 1e6);
+    }
     s += fmt::format("  specific energy               {:8.4g} MJ/m^3\n", r["specific_energy"].get<double>() / 1e6);
     return s;
 }
@@ -381,8 +567,9 @@ void CuttingTest<D>::save(CheckpointWriter& out) const {
     out.array(outline_), out.array(support_), out.array(detached_at_), out.array(chips_);
     out.value(front_), out.value(top_), out.value(far_), out.value(width_);
     out.value(travel_to_contact_), out.value(travel_end_), out.value<std::int64_t>(bonds_initial_);
-    out.array(time_), out.array(travel_), out.array(cutting_force_), out.array(normal_force_);
-    out.value(peak_since_chip_), out.value(cutting_), out.value(normal_), out.value(travel_now_), out.value(work_);
+    out.array(time_), out.array(travel_), out.array(cutting_force_), out.array(normal_force_), out.array(side_force_);
+    out.value(peak_since_chip_), out.value(cutting_), out.value(normal_), out.value(side_), out.value(travel_now_),
+        out.value(work_);
     out.flag(finished_);
 }
 
@@ -403,14 +590,16 @@ void CuttingTest<D>::load(CheckpointReader& in, const World<D>& world) {
     const std::uint64_t steps = time.size();
     auto travel = in.array<real>("force history", steps), cutting = in.array<real>("force history", steps);
     auto normal = in.array<real>("force history", steps);
-    real peak, cutting_now, normal_now, travel_now, work;
-    in.value(peak), in.value(cutting_now), in.value(normal_now), in.value(travel_now), in.value(work);
+    auto side = in.array<real>("side force history", D == 3 ? steps : 0);
+    real peak, cutting_now, normal_now, side_now, travel_now, work;
+    in.value(peak), in.value(cutting_now), in.value(normal_now), in.value(side_now), in.value(travel_now), in.value(work);
     const bool finished = in.flag();
     outline_ = std::move(outline), support_ = std::move(support), detached_at_ = std::move(detached), chips_ = std::move(chips);
     front_ = front, top_ = top, far_ = far, width_ = width, travel_to_contact_ = to_contact, travel_end_ = end;
     bonds_initial_ = bonds_initial;
     time_ = std::move(time), travel_ = std::move(travel), cutting_force_ = std::move(cutting), normal_force_ = std::move(normal);
-    peak_since_chip_ = peak, cutting_ = cutting_now, normal_ = normal_now, travel_now_ = travel_now, work_ = work;
+    side_force_ = std::move(side);
+    peak_since_chip_ = peak, cutting_ = cutting_now, normal_ = normal_now, side_ = side_now, travel_now_ = travel_now, work_ = work;
     finished_ = finished;
 }
 

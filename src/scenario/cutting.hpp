@@ -4,19 +4,30 @@
 // tool's displacement and work, and the broken bonds; chips are the bonded fragments that come loose from
 // the supported rock. The analytical forces of Evans (1) and Nishimatsu (2) are computed beside them.
 // 2D: the tool is 1 m wide; forces are per metre (N/m), energies J/m, specific energy J/m^3.
+// 3D: the tool is a triangle mesh: the 2D profile extruded over a width (wedge), a conical point-attack pick,
+// or a mesh read from an STL file; frictionless side walls may hold the specimen's two sides (y = const).
+// Axes: x along the cut, z up, y across (3D); the tool cuts along +x.
 #pragma once
 
 #include <vector>
 
+#include "geometry/stl.hpp"
 #include "scenario/experiment.hpp"
 
 namespace rockdem {
+
+enum class ToolKind : std::uint8_t {
+    Wedge,  ///< the 2D drag-tool profile (2D; in 3D extruded over the tool width)
+    Pick,   ///< 3D: a conical point-attack pick (geometry/stl.hpp conical_pick)
+    Stl,    ///< 3D: a triangle mesh read from an STL file
+};
 
 struct CuttingSpec {
     Index rock_material = 0;
     real rake_angle = 0.5235987755982988;  ///< alpha [rad] (paper: 30 deg); positive leans the rake face back
     real clearance_angle = 0.17453292519943295;  ///< gamma [rad] between the clearance face and the cut surface
     real tip_radius = 0;        ///< [m]; 0: a sharp tip
+    real wear_flat = 0;         ///< [m]: a flat of this length behind the tip at the cutting depth, parallel to the cut surface
     real depth = 0.03;          ///< d [m] below the specimen's highest point
     real speed = 4.0;           ///< v [m/s] along +x
     real tool_height = 0;       ///< rake face height above the tip [m]; 0: 2 d + 10 mm
@@ -31,7 +42,48 @@ struct CuttingSpec {
     real stress_distribution_factor = 1.0;   ///< n of Nishimatsu
     long min_chip_particles = 5;             ///< a detached fragment of at least this many particles is a chip
     long fragment_interval = 100;            ///< steps between fragment (chip) checks
+
+    // 3D tools and walls
+    ToolKind tool = ToolKind::Wedge;
+    real tool_width = 0;        ///< wedge (3D) [m], centred on the specimen; 0: the specimen's width plus r_max each side
+    real pick_tip_angle = 1.3962634015954636;  ///< pick: included angle of the cone [rad] (80 deg)
+    real pick_tip_radius = 0;   ///< pick: radius of the spherical tip [m]
+    real attack_angle = 0.8726646259971648;    ///< pick: angle between its axis and the cut surface [rad] (50 deg)
+    real pick_length = 0;       ///< pick: length along the axis [m]; 0: reaches tool_height above the tip
+    TriangleMesh tool_mesh;     ///< STL: the mesh as read (scaled to m), before placing
+    /// STL: rotation angles (a, b, c) [rad] about the fixed x, y and z axes, applied in that order
+    /// (R = R_z(c) R_y(b) R_x(a), right-handed) before the tip is placed.
+    Vec3 tool_orientation{};
+    bool side_walls = false;    ///< 3D: frictionless plane walls on the specimen's two sides (y = min, y = max)
 };
+
+/// The tool's profile in the cutting plane (x along the cut, second coordinate up), counter-clockwise: the
+/// tip (rounded by tip_radius), up the rake face (rake angle alpha from the vertical), across the top at
+/// `height` above the tip, down the back, along the clearance face (clearance angle gamma above the cut
+/// surface) and, with a wear flat, along the flat of length wear_flat at the tip's height back to the tip.
+/// Throws InputError when the tip radius does not fit on the wear flat.
+std::vector<Vec2> cutting_tool_profile(const CuttingSpec& spec, const Vec2& tip, real height);
+
+/// v rotated by the angles (a, b, c) about the fixed x, y and z axes, in that order: R_z(c) R_y(b) R_x(a) v.
+Vec3 rotate_about_axes(const Vec3& v, const Vec3& angles);
+
+/// The tip point of a tool mesh: its lowest vertex (least z); among equally low ones, the most forward (largest x).
+Vec3 mesh_tip_point(const TriangleMesh& mesh);
+
+/// Rotate the mesh by `angles` (rotate_about_axes) about the origin, then translate it so that its tip point
+/// (mesh_tip_point) lands on `tip`.
+void place_tool_mesh(TriangleMesh& mesh, const Vec3& angles, const Vec3& tip);
+
+/// The 2D profile (x, z) extruded from y0 to y1 (> y0), with both ends closed; outward normals.
+TriangleMesh extruded_profile(const std::vector<Vec2>& profile, real y0, real y1);
+
+/// The conical pick of `spec` (tip angle, tip radius, length) tilted for cutting along +x: its axis runs
+/// from the tip back and up at the attack angle above the cut surface, in the x-z plane. Not yet placed.
+/// `height`: the default reach above the tip when spec.pick_length is 0.
+TriangleMesh attack_pick(const CuttingSpec& spec, real height);
+
+/// Lateral extent (along y) of the part of the mesh at or below the level z = `level` [m]; 0 if none.
+real mesh_width_below(const TriangleMesh& mesh, real level);
 
 /// One chip: a group of particles that came loose from the supported rock together.
 struct ChipEvent {
@@ -63,6 +115,9 @@ public:
     const std::vector<ChipEvent>& chips() const { return chips_; }
     const std::vector<Vec<D>>& tool_outline() const { return outline_; }
     Index tool_wall() const { return tool_; }
+    /// The width that carries the cut [m]: 2D 1 m (per metre); 3D the tool's width at the depth of cut,
+    /// at most the specimen's width. Forces "per width" are divided by it.
+    real cut_width() const { return width_; }
     real evans_force() const;
     real nishimatsu_force(real friction_angle) const;
 
@@ -70,7 +125,7 @@ private:
     void find_chips(const World<D>& world);
     CuttingSpec spec_;
     Index tool_ = -1;
-    std::vector<Vec<D>> outline_;     ///< tool polygon at t = 0 (2D)
+    std::vector<Vec<D>> outline_;     ///< tool polygon at t = 0 (2D; 3D wedge: the profile at mid width)
     std::vector<std::uint8_t> support_;  ///< per particle: 1 when fixed support
     std::vector<real> detached_at_;   ///< per particle: time it came loose from the supported rock, or -1
     std::vector<ChipEvent> chips_;
@@ -78,9 +133,9 @@ private:
     real travel_to_contact_ = 0, travel_end_ = 0;
     long bonds_initial_ = 0;
     // Force history
-    std::vector<real> time_, travel_, cutting_force_, normal_force_;
+    std::vector<real> time_, travel_, cutting_force_, normal_force_, side_force_;
     real peak_since_chip_ = 0;
-    real cutting_ = 0, normal_ = 0, travel_now_ = 0, work_ = 0;
+    real cutting_ = 0, normal_ = 0, side_ = 0, travel_now_ = 0, work_ = 0;
     bool finished_ = false;
 };
 

@@ -1,5 +1,7 @@
 #include "scenario/pictures.hpp"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 
 #include "io/picture.hpp"
@@ -39,23 +41,44 @@ template <int D>
 void write_cutting_pictures(const std::string& dir, const World<D>& world, const std::vector<double>& time,
                             const std::vector<double>& cutting_force, const std::vector<double>& normal_force,
                             double evans_force, double nishimatsu_force, double nishimatsu_force_phi16) {
-    const char* unit = D == 2 ? "MN/m" : "MN";
+    // 2D forces in MN/m; 3D forces (a tool some mm wide) in kN.
+    const char* unit = D == 2 ? "MN/m" : "kN";
+    const double to_unit = D == 2 ? 1e-6 : 1e-3;
     CurveSeries fc{"cutting force", thin(time, 6000), thin(cutting_force, 6000)};
     CurveSeries fn{"normal force", thin(time, 6000), thin(normal_force, 6000)};
     for (double& t : fc.x) t *= 1e3;
     for (double& t : fn.x) t *= 1e3;
-    for (double& f : fc.y) f /= 1e6;
-    for (double& f : fn.y) f /= 1e6;
-    std::vector<ReferenceLine> refs{{fmt::format("Evans (1): {:.3g} {}", evans_force / 1e6, unit), evans_force / 1e6}};
+    for (double& f : fc.y) f *= to_unit;
+    for (double& f : fn.y) f *= to_unit;
+    std::vector<ReferenceLine> refs{{fmt::format("Evans (1): {:.3g} {}", evans_force * to_unit, unit), evans_force * to_unit}};
     if (nishimatsu_force > 0)
-        refs.push_back({fmt::format("Nishimatsu (2), phi from formula: {:.3g} {}", nishimatsu_force / 1e6, unit), nishimatsu_force / 1e6});
+        refs.push_back({fmt::format("Nishimatsu (2), phi from formula: {:.3g} {}", nishimatsu_force * to_unit, unit),
+                        nishimatsu_force * to_unit});
     if (nishimatsu_force_phi16 > 0)
-        refs.push_back({fmt::format("Nishimatsu (2), phi = 16 deg: {:.3g} {}", nishimatsu_force_phi16 / 1e6, unit),
-                        nishimatsu_force_phi16 / 1e6});
+        refs.push_back({fmt::format("Nishimatsu (2), phi = 16 deg: {:.3g} {}", nishimatsu_force_phi16 * to_unit, unit),
+                        nishimatsu_force_phi16 * to_unit});
     write_curve_plot(dir + "/force_history.png", {fc, fn}, "time [ms]", fmt::format("force [{}]", unit),
                      "rock cutting: force on the tool", refs);
     write_particle_snapshot<D>(dir + "/failure_mode.png", world, Colouring::Fragment,
                                "rock cutting: failure mode (fragments in colour)");
+    if constexpr (D == 3) {
+        // Seen from the side (-y, x to the right, z up): all spheres, coloured by their broken bonds, the tool
+        // mesh drawn over them; and a section through the middle third of the width, which shows the damage
+        // inside the specimen rather than on its side face.
+        write_particle_snapshot<D>(dir + "/side_view.png", world, Colouring::IntactBondFraction,
+                                   "rock cutting, side view: broken bonds");
+        const auto& p = world.particles;
+        if (p.size() > 0) {
+            real lo = p.position[0][1], hi = lo;
+            for (Index i = 0; i < p.size(); ++i) lo = std::min(lo, p.position[i][1]), hi = std::max(hi, p.position[i][1]);
+            SnapshotOptions section;
+            section.slice_min = lo + (hi - lo) / 3, section.slice_max = hi - (hi - lo) / 3;
+            write_particle_snapshot<D>(dir + "/section.png", world, Colouring::IntactBondFraction,
+                                       fmt::format("section y {:.3g}-{:.3g} mm: broken bonds",
+                                                   section.slice_min * 1e3, section.slice_max * 1e3),
+                                       section);
+        }
+    }
 }
 
 template void write_lab_test_pictures<2>(const std::string&, const World<2>&, const std::string&, const std::vector<double>&,

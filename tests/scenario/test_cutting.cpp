@@ -1,0 +1,293 @@
+// The cutting tools: the 2D profile with a wear flat, the placing of 3D meshes (pick tip on the tip point,
+// orientation angles about the documented axes, wedge width), frictionless side walls, and a short 3D cut
+// in which the tool touches the rock with finite, positive forces.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <numbers>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "io/scenario_file.hpp"
+#include "scenario/builtin.hpp"
+#include "scenario/cutting.hpp"
+#include "scenario/run.hpp"
+
+namespace rockdem {
+namespace {
+
+constexpr real kDeg = std::numbers::pi / 180.0;
+
+real angle_of(const Vec2& d) { return std::atan2(d[1], d[0]); }
+
+TEST(CuttingProfile, WearFlatLiesUnderTheTipParallelToTheCut) {
+    CuttingSpec s;
+    s.rake_angle = 20 * kDeg;
+    s.clearance_angle = 8 * kDeg;
+    s.depth = 0.01;
+    s.wear_flat = 0.004;
+    const Vec2 tip{{0.1, 0.05}};
+    const auto pts = cutting_tool_profile(s, tip, 0.03);
+    ASSERT_EQ(pts.size(), 5u);  // tip, top front, top back, bottom back, end of the flat
+    EXPECT_EQ(pts[0], tip);
+    // The flat: from its end back to the tip, horizontal, of length wear_flat.
+    const Vec2 flat_end = pts.back();
+    EXPECT_NEAR(flat_end[0], tip[0] - 0.004, 1e-15);
+    EXPECT_NEAR(flat_end[1], tip[1], 1e-15);
+    // Nothing of the tool lies below the flat (the depth of cut is kept).
+    for (const Vec2& p : pts) EXPECT_GE(p[1], tip[1] - 1e-15);
+    // The rake face leans back by alpha from the vertical; the clearance face rises at gamma from the flat's end.
+    EXPECT_NEAR(angle_of(pts[1] - pts[0]), 90 * kDeg + 20 * kDeg, 1e-12);
+    EXPECT_NEAR(angle_of(pts[3] - flat_end), 180 * kDeg - 8 * kDeg, 1e-12);
+    // Without the flat the clearance face starts at the tip.
+    s.wear_flat = 0;
+    const auto sharp = cutting_tool_profile(s, tip, 0.03);
+    ASSERT_EQ(sharp.size(), 4u);
+    EXPECT_NEAR(angle_of(sharp[3] - tip), 180 * kDeg - 8 * kDeg, 1e-12);
+}
+
+TEST(CuttingProfile, TipRadiusRoundsTheCornerOfRakeFaceAndFlat) {
+    CuttingSpec s;
+    s.rake_angle = 0;
+    s.clearance_angle = 10 * kDeg;
+    s.wear_flat = 0.003;
+    s.tip_radius = 0.001;  // a right-angled corner: tangent points at rho from the tip
+    const Vec2 tip{{0, 0}};
+    const auto pts = cutting_tool_profile(s, tip, 0.02);
+    EXPECT_NEAR(pts.front()[0], -0.001, 1e-12);  // on the flat
+    EXPECT_NEAR(pts.front()[1], 0.0, 1e-12);
+    EXPECT_NEAR(pts[8][0], 0.0, 1e-12);  // on the rake face, after 8 arc segments
+    EXPECT_NEAR(pts[8][1], 0.001, 1e-12);
+    s.tip_radius = 0.004;  // does not fit on a 3 mm flat
+    EXPECT_THROW(cutting_tool_profile(s, tip, 0.02), InputError);
+}
+
+TEST(ToolPlacement, OrientationAnglesRotateAboutXThenYThenZ) {
+    const Vec3 ex{{1, 0, 0}}, ey{{0, 1, 0}}, ez{{0, 0, 1}};
+    auto near = [](const Vec3& a, const Vec3& b) { return norm(a - b) < 1e-12; };
+    EXPECT_TRUE(near(rotate_about_axes(ey, {{90 * kDeg, 0, 0}}), ez));   // about x: y -> z
+    EXPECT_TRUE(near(rotate_about_axes(ez, {{0, 90 * kDeg, 0}}), ex));   // about y: z -> x
+    EXPECT_TRUE(near(rotate_about_axes(ex, {{0, 0, 90 * kDeg}}), ey));   // about z: x -> y
+    // The order: x first, then y, then z (fixed axes). R_y R_x e_y = R_y e_z = e_x; R_x R_y e_y would be e_z.
+    EXPECT_TRUE(near(rotate_about_axes(ey, {{90 * kDeg, 90 * kDeg, 0}}), ex));
+    EXPECT_TRUE(near(rotate_about_axes(ex, {{0, 90 * kDeg, 90 * kDeg}}), -1.0 * ez));
+}
+
+TEST(ToolPlacement, MeshTipPointLandsOnTheTipAfterRotation) {
+    // A tetrahedron whose lowest vertex after a half turn about x is (0, -1, -2) -> placed at the tip.
+    TriangleMesh m;
+    const Vec3 a{{0, 0, 0}}, b{{1, 0, 0}}, c{{0, 1, 2}}, d{{0, 0, 1}};
+    m.triangles = {{a, c, b}, {a, b, d}, {a, d, c}, {b, c, d}};
+    const Vec3 tip{{0.5, 0.2, 0.3}};
+    place_tool_mesh(m, {{180 * kDeg, 0, 0}}, tip);
+    EXPECT_LT(norm(mesh_tip_point(m) - tip), 1e-12);
+    // c = (0, 1, 2) went to (0, -1, -2) and is the lowest: every other vertex moved by the same shift.
+    const Vec3 shift = tip - Vec3{{0, -1, -2}};
+    EXPECT_LT(norm(m.triangles[0][0] - (Vec3{{0, 0, 0}} + shift)), 1e-12);
+    EXPECT_LT(norm(m.triangles[3][0] - (Vec3{{1, 0, 0}} + shift)), 1e-12);
+}
+
+TEST(ToolPlacement, PickTipOnTheTipPointAndAxisAtTheAttackAngle) {
+    CuttingSpec s;
+    s.tool = ToolKind::Pick;
+    s.pick_tip_angle = 80 * kDeg;
+    s.pick_tip_radius = 0;
+    s.attack_angle = 50 * kDeg;
+    s.pick_length = 0.05;
+    TriangleMesh m = attack_pick(s, 0.03);
+    const Vec3 tip{{-0.002, 0.0075, 0.028}};
+    place_tool_mesh(m, {}, tip);
+    EXPECT_LT(norm(mesh_tip_point(m) - tip), 1e-12);
+    real lowest = 1e9;
+    bool found_top = false;
+    const Vec3 top = tip + 0.05 * Vec3{{-std::cos(50 * kDeg), 0, std::sin(50 * kDeg)}};  // the axis' far end
+    for (const auto& t : m.triangles)
+        for (const Vec3& v : t) {
+            lowest = std::min(lowest, v[2]);
+            found_top = found_top || norm(v - top) < 1e-12;
+            // The cone lies within the tip half-angle of the axis.
+            const Vec3 axis{{-std::cos(50 * kDeg), 0, std::sin(50 * kDeg)}};
+            const real along = dot(v - tip, axis);
+            if (along > 1e-9) {
+                EXPECT_LE(norm((v - tip) - along * axis), along * std::tan(40 * kDeg) * (1 + 1e-9));
+            }
+        }
+    EXPECT_NEAR(lowest, tip[2], 1e-12);
+    EXPECT_TRUE(found_top);
+    // With a tip radius the lowest point is on the spherical cap, still placed on the tip point.
+    s.pick_tip_radius = 0.0015;
+    TriangleMesh r = attack_pick(s, 0.03);
+    place_tool_mesh(r, {}, tip);
+    EXPECT_LT(norm(mesh_tip_point(r) - tip), 1e-12);
+}
+
+// A small 3D slab (20 x 6 x 14 mm, about 190 spheres of the calibrated 3D rock) with a tool from `scenario`.
+std::string slab(const std::string& scenario, const std::string& size = "[0.02, 0.006, 0.014]") {
+    return fmt::format(R"(
+[simulation]
+dimension = 3
+time_step = "auto"
+output_interval = 100
+threads = 1
+
+[scenario]
+type = "cutting"
+depth = 0.004
+speed = 4.0
+tool_normal_stiffness = 5e7
+tool_shear_stiffness = 5e7
+tool_friction = 0.3
+{}
+
+[specimen]
+material = "rock"
+shape = "box"
+size = {}
+radius_min = 0.001
+radius_max = 0.0015
+solid_fraction = 0.55
+seed = 3
+{}
+)",
+                       scenario, size, rock_3d_toml());
+}
+
+struct Lateral {
+    real lo = 1e9, hi = -1e9;
+};
+Lateral tool_extent(const World<3>& w, Index tool) {
+    Lateral e;
+    const auto& wall = w.walls[tool];
+    for (Index q = wall.first_primitive; q < wall.first_primitive + wall.primitive_count; ++q)
+        for (const Vec3& v : w.primitives[q].vertex) e.lo = std::min(e.lo, v[1]), e.hi = std::max(e.hi, v[1]);
+    return e;
+}
+
+TEST(ToolPlacement, WedgeWidthAsGivenOrTheSpecimensFullWidth) {
+    Scenario given = read_scenario(slab("tool = \"wedge\"\ntool_width = 0.004"), "wedge_width.toml");
+    const auto& w = *std::get<std::unique_ptr<World<3>>>(given.world);
+    const auto& cut = dynamic_cast<const CuttingTest<3>&>(*std::get<std::unique_ptr<Experiment<3>>>(given.experiment));
+    const Lateral e = tool_extent(w, cut.tool_wall());
+    EXPECT_NEAR(e.hi - e.lo, 0.004, 1e-12);
+    EXPECT_NEAR(cut.cut_width(), 0.004, 1e-12);
+    real lo = 1e9, hi = -1e9, r_max = 0;
+    for (Index i = 0; i < w.particles.size(); ++i) {
+        lo = std::min(lo, w.particles.position[i][1] - w.particles.radius[i]);
+        hi = std::max(hi, w.particles.position[i][1] + w.particles.radius[i]);
+        r_max = std::max(r_max, w.particles.radius[i]);
+    }
+    EXPECT_NEAR(0.5 * (e.lo + e.hi), 0.5 * (lo + hi), 1e-12);  // centred on the specimen
+
+    Scenario full = read_scenario(slab("tool = \"wedge\""), "wedge_full.toml");
+    const auto& wf = *std::get<std::unique_ptr<World<3>>>(full.world);
+    const auto& cf = dynamic_cast<const CuttingTest<3>&>(*std::get<std::unique_ptr<Experiment<3>>>(full.experiment));
+    const Lateral ef = tool_extent(wf, cf.tool_wall());
+    EXPECT_NEAR(ef.hi - ef.lo, (hi - lo) + 2 * r_max, 1e-12);  // past both sides by r_max
+    EXPECT_NEAR(cf.cut_width(), hi - lo, 1e-12);               // the rock's width carries the cut
+}
+
+TEST(ToolPlacement, BadToolKeysAreRefusedNamingTheKey) {
+    auto message = [](const std::string& text) {
+        try {
+            read_scenario(text, "bad.toml");
+        } catch (const InputError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    EXPECT_NE(message(slab("tool = \"pick\"\nattack_angle_deg = 30")).find("attack_angle_deg"), std::string::npos);
+    EXPECT_NE(message(slab("tool = \"pick\"\ntool_width = 0.01")).find("tool_width"), std::string::npos);
+    EXPECT_NE(message(slab("tool = \"wedge\"\npick_tip_radius = 0.001")).find("pick_tip_radius"), std::string::npos);
+    EXPECT_NE(message(slab("tool = \"stl\"\ntool_file = \"no_such_tool.stl\"")).find("tool_file"), std::string::npos);
+    EXPECT_NE(message(slab("tool = \"drill\"")).find("scenario.tool"), std::string::npos);
+    EXPECT_NE(message(slab("side_walls = \"sticky\"")).find("side_walls"), std::string::npos);
+}
+
+TEST(ToolPlacement, StlToolReadScaledOrientedAndPlaced) {
+    // The generator's pick (axis along +z, in mm) written as STL and read with tool_scale = 0.001 and
+    // tool_orientation_deg = [0, -40, 0]: a turn of -40 deg about y tilts the axis to 50 deg above the cut
+    // surface, so the placed mesh is the built-in pick at an attack angle of 50 deg, vertex by vertex.
+    const TriangleMesh file_mesh = conical_pick(40 * kDeg, 0.0, 20.0);
+    const std::string dir = (std::filesystem::path(testing::TempDir()) / "rockdem_stl_tool").string();
+    std::filesystem::create_directories(dir);
+    write_stl(dir + "/pick_mm.stl", file_mesh);
+    const std::string text =
+        slab("tool = \"stl\"\ntool_file = \"pick_mm.stl\"\ntool_scale = 0.001\ntool_orientation_deg = [0, -40, 0]",
+             "[0.03, 0.03, 0.014]");
+    Scenario sc = read_scenario(text, dir + "/stl_tool.toml");
+    const auto& w = *std::get<std::unique_ptr<World<3>>>(sc.world);
+    const auto& cut = dynamic_cast<const CuttingTest<3>&>(*std::get<std::unique_ptr<Experiment<3>>>(sc.experiment));
+    const auto& wall = w.walls[cut.tool_wall()];
+    CuttingSpec s;
+    s.pick_tip_angle = 80 * kDeg, s.attack_angle = 50 * kDeg, s.pick_length = 0.020;
+    TriangleMesh expected = attack_pick(s, 0);
+    place_tool_mesh(expected, {}, wall.centre);  // the tool's reference point is its tip
+    ASSERT_EQ(Index(expected.triangles.size()), wall.primitive_count);
+    real worst = 0;
+    for (Index q = 0; q < wall.primitive_count; ++q)
+        for (int v = 0; v < 3; ++v)
+            worst = std::max(worst, norm(w.primitives[wall.first_primitive + q].vertex[v] - expected.triangles[std::size_t(q)][v]));
+    EXPECT_LT(worst, 1e-7);  // the STL file holds single-precision floats (mm)
+}
+
+TEST(Cutting3d, ShortWedgeCutTouchesTheRockWithFinitePositiveForces) {
+    // 6 mm of travel of a 4 mm deep wedge between frictionless side walls (a few thousand steps).
+    Scenario sc = read_scenario(
+        slab("tool = \"wedge\"\nside_walls = \"frictionless\"\ncut_length = 0.005\n\n[output]\nvtk_interval = 1000"), "cut3d.toml");
+    RunOptions opt;
+    opt.out_dir = (std::filesystem::path(testing::TempDir()) / "rockdem_cut3d").string();
+    opt.quiet = true;
+    const nlohmann::json s = run_scenario(sc, opt);
+    ASSERT_EQ(s["status"], "completed");
+    const nlohmann::json& r = s["results"];
+    for (const char* k : {"peak_cutting_force", "mean_cutting_force", "peak_normal_force", "peak_side_force", "mean_side_force",
+                          "peak_cutting_force_per_width", "mean_cutting_force_per_width", "evans_force_per_width"})
+        ASSERT_TRUE(r.contains(k)) << k;
+    const real peak = r["peak_cutting_force"].get<real>(), mean = r["mean_cutting_force"].get<real>();
+    EXPECT_TRUE(std::isfinite(peak) && std::isfinite(mean));
+    // The tool touched the rock and loaded it: the peak is above ten bond strengths (R_n = 125.7 N), the mean
+    // over the cut is positive, and bonds broke.
+    EXPECT_GT(peak, 10 * 125.7);
+    EXPECT_GT(mean, 0.0);
+    EXPECT_GT(r["bonds_broken"].get<long>(), 0);
+    EXPECT_NEAR(r["peak_cutting_force_per_width"].get<real>(), peak / r["width"].get<real>(), 1e-9 * peak);
+    // Between frictionless side walls the lateral force is small against the cutting force.
+    EXPECT_LT(std::abs(r["mean_side_force"].get<real>()), 0.2 * mean);
+    // history.csv has the side force column.
+    std::ifstream h(opt.out_dir + "/history.csv");
+    std::string header;
+    std::getline(h, header);
+    EXPECT_NE(header.find("side_force [N]"), std::string::npos) << header;
+
+    // The side walls are frictionless: every force they exert is along their normal (y).
+    const auto& w = *std::get<std::unique_ptr<World<3>>>(sc.world);
+    long side_contacts = 0;
+    for (std::size_t k = 0; k < w.wall_contacts.size(); ++k) {
+        const auto& wall = w.walls[w.primitives[w.wall_contacts.j[k]].wall];
+        if (wall.name.rfind("side_wall", 0) != 0) continue;
+        const Vec3 f = w.wall_contacts.force[k];
+        if (norm(f) == 0) continue;
+        ++side_contacts;
+        EXPECT_LT(std::hypot(f[0], f[2]), 1e-12 * std::abs(f[1]) + 1e-300);
+    }
+    EXPECT_GT(side_contacts, 0);
+
+    // The ParaView series holds the tool mesh: every frame's walls part has one cell per primitive (the
+    // wedge's 16 triangles and the two side-wall quads).
+    const Index tool_triangles = w.walls[dynamic_cast<const CuttingTest<3>&>(
+                                                 *std::get<std::unique_ptr<Experiment<3>>>(sc.experiment))
+                                                 .tool_wall()]
+                                     .primitive_count;
+    EXPECT_EQ(tool_triangles, 16);
+    std::ifstream walls(opt.out_dir + "/vtk/cut3d_walls_000001.vtu");
+    ASSERT_TRUE(walls.good());
+    const std::string vtu((std::istreambuf_iterator<char>(walls)), std::istreambuf_iterator<char>());
+    EXPECT_NE(vtu.find(fmt::format("NumberOfCells=\"{}\"", tool_triangles + 2)), std::string::npos);
+}
+
+}  // namespace
+}  // namespace rockdem
