@@ -426,7 +426,8 @@ std::unique_ptr<Experiment<D>> read_experiment(TableReader& root, World<D>& w, c
             std::string path = s.string("tool_file");
             if (!path.empty() && path[0] != '/' && !root.file().empty())
                 path = (std::filesystem::path(root.file()).parent_path() / path).string();
-            if (!std::filesystem::is_regular_file(path)) s.fail("tool_file", "cannot open the STL file '" + path + "'");
+            std::error_code ec;
+            if (!std::filesystem::is_regular_file(path, ec)) s.fail("tool_file", "cannot open the STL file '" + path + "'");
             const real scale = s.number("tool_scale", positive("(m per file unit)"), 1.0);
             const Vec3 deg = s.vector<3>("tool_orientation_deg", Vec3{});
             for (int k = 0; k < 3; ++k)

@@ -332,7 +332,10 @@ void CuttingTest<D>::setup(World<D>& world) {
 
 template <int D>
 real CuttingTest<D>::time_limit(const World<D>&) const {
-    return travel_end_ / spec_.speed;
+    // The run stops when the tool has travelled travel_end_ (finished()). The run loop turns this limit into
+    // a step count at the starting time step, so the limit leaves room for the time step to shrink on the way
+    // (more contacts): at the travel time alone, a cut whose step shrinks would end short of its length.
+    return 2 * travel_end_ / spec_.speed;
 }
 
 template <int D>

@@ -254,6 +254,8 @@ TEST(Cutting3d, ShortWedgeCutTouchesTheRockWithFinitePositiveForces) {
     EXPECT_GT(peak, 10 * 125.7);
     EXPECT_GT(mean, 0.0);
     EXPECT_GT(r["bonds_broken"].get<long>(), 0);
+    // The run ends when the tool has cut its length (5 mm past the first possible contact), not before.
+    EXPECT_NEAR(r["cut_length"].get<real>(), 0.005, 1e-5);
     EXPECT_NEAR(r["peak_cutting_force_per_width"].get<real>(), peak / r["width"].get<real>(), 1e-9 * peak);
     // Between frictionless side walls the lateral force is small against the cutting force.
     EXPECT_LT(std::abs(r["mean_side_force"].get<real>()), 0.2 * mean);
