@@ -192,8 +192,12 @@ void CuttingTest<D>::setup(World<D>& world) {
                          fmt::format("depth of cut {:g} m must be > 0 and leave the {:g} m bottom support intact in a {:g} m high "
                                      "specimen",
                                      spec_.depth, support, height_of_rock));
-    const real gap = spec_.start_gap > 0 ? spec_.start_gap : r_max;
-    travel_to_contact_ = gap;
+    // A negative rake angle leans the rake face forward over the tip: by d tan(-alpha) at the rock's top. The
+    // default start leaves r_max between the rock and the tool's foremost point, not its tip.
+    const real overhang =
+        spec_.tool == ToolKind::Wedge && spec_.rake_angle < 0 ? spec_.depth * std::tan(-spec_.rake_angle) : 0.0;
+    const real gap = spec_.start_gap > 0 ? spec_.start_gap : r_max + overhang;
+    travel_to_contact_ = gap;  // the tip reaches the front face
     const real available = (far_ - support) - front_ - 2 * spec_.depth;
     const real cut = spec_.cut_length > 0 ? spec_.cut_length : available;
     if (!(cut > 0) || cut > far_ - support - front_)

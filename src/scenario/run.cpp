@@ -171,7 +171,16 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
     // All of this from the world as the scenario built it, so that a restart computes the same.
     real duration = sc.control.duration;
     if (sc.control.steps < 0 && duration < 0) duration = experiment ? experiment->time_limit(world) : 0.0;
-    const long total_steps = sc.control.steps >= 0 ? sc.control.steps : long(std::ceil(duration / world.time_step() - 1e-9));
+    // A run given in steps makes exactly that many; a run given in time (or limited by its experiment) runs
+    // until the simulated time reaches the duration, so that a time step that shrinks on the way (more
+    // contacts) does not end it early. total_steps is then the estimate at the current step, for progress.
+    const bool by_time = sc.control.steps < 0;
+    auto steps_left_estimate = [&](long done_so_far) {
+        return done_so_far + std::max(0L, long(std::ceil((duration - world.time()) / world.time_step() - 1e-9)));
+    };
+    // (1e-6 dt: far below a step, far above the rounding of the sum of the steps)
+    auto time_reached = [&] { return world.time() >= duration - 1e-6 * world.time_step(); };
+    long total_steps = by_time ? steps_left_estimate(0) : sc.control.steps;
     const long bonds_initial = world.intact_bond_count();
     const long checkpoint_every = opt.checkpoint_every >= 0 ? opt.checkpoint_every : sc.control.checkpoint_interval;
     const std::string checkpoint_path = dir + "checkpoint.bin";
@@ -224,7 +233,7 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
     // A checkpoint written at the step the experiment's stop rule was met continues with no step.
     const bool already_finished = restarted && experiment && experiment->finished();
     try {
-        for (; !already_finished && done < total_steps; ++done) {
+        for (; !already_finished && (by_time ? !time_reached() : done < total_steps); ++done) {
             if (opt.stop_requested && opt.stop_requested()) {
                 interrupted = true;
                 if (checkpoint_every > 0) {
@@ -241,7 +250,8 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
                 loop.peak_force[w] = std::max(loop.peak_force[w], norm(world.walls[w].force));
             monitor.after_step(world, loop);
             const bool stop = experiment && experiment->finished();
-            if (world.step_count() % sc.control.output_interval == 0 || done + 1 == total_steps || stop) write_history_row();
+            const bool last_step = by_time ? time_reached() : done + 1 == total_steps;
+            if (world.step_count() % sc.control.output_interval == 0 || last_step || stop) write_history_row();
             if (vtk && world.step_count() % sc.control.vtk_interval == 0) vtk->write_frame(world);
             while (next_snapshot < sc.control.snapshot_times.size() && world.time() >= sc.control.snapshot_times[next_snapshot]) {
                 write_particle_snapshot<D>(fmt::format("{}snapshot_{:03d}.png", dir, next_snapshot), world, snapshot_colouring,
@@ -260,6 +270,7 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
             if (opt.progress && (done & 63) == 0) {
                 const auto now = std::chrono::steady_clock::now();
                 if (now - last_report > std::chrono::milliseconds(500)) {
+                    if (by_time) total_steps = steps_left_estimate(done + 1);
                     opt.progress(world.time(), done + 1, total_steps);
                     last_report = now;
                 }
