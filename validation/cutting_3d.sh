@@ -12,7 +12,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 what=${1:-all}
-bin=./build/rockdem
+bin=${ROCKDEM_BIN:-./build/rockdem}
 [ -x "$bin" ] || bash scripts/build.sh
 out=runs/validation-cutting-3d
 mkdir -p "$out"
