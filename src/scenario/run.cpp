@@ -216,6 +216,8 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
 
     const auto start = std::chrono::steady_clock::now();
     auto last_report = start;
+    // End of this run's first step (it builds the neighbour list): the steps after it are the steady stepping.
+    auto first_step_end = start;
     std::string failure;
     bool interrupted = false;
     bool checkpointed = false;
@@ -253,6 +255,7 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
                 save_checkpoint();
                 checkpointed = true;
             }
+            if (done == done_at_start) first_step_end = std::chrono::steady_clock::now();
             if (stop) {
                 ++done;
                 break;
@@ -268,7 +271,10 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
     } catch (const RunError& e) {
         failure = e.what();
     }
-    const double wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const auto end = std::chrono::steady_clock::now();
+    const double wall_seconds = std::chrono::duration<double>(end - start).count();
+    const double first_step_seconds = done > done_at_start ? std::chrono::duration<double>(first_step_end - start).count() : 0.0;
+    const double later_steps_seconds = done > done_at_start ? std::chrono::duration<double>(end - first_step_end).count() : 0.0;
     history.flush();
     if (restarted) {
         merge_history(history_path, kept_history, part_path);
@@ -301,6 +307,10 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
     s["wall_seconds"] = wall_seconds;
     s["threads"] = thread_count();
     s["particle_steps_per_second"] = wall_seconds > 0 ? double(world.particles.size()) * double(done - done_at_start) / wall_seconds : 0.0;
+    // The stepping without this run's first step (which builds the neighbour list): what bench/peers times.
+    s["wall_seconds_first_step"] = first_step_seconds;
+    s["particle_steps_per_second_after_first_step"] =
+        later_steps_seconds > 0 ? double(world.particles.size()) * double(done - done_at_start - 1) / later_steps_seconds : 0.0;
     nlohmann::json walls = nlohmann::json::array();
     for (std::size_t w = 0; w < world.walls.size(); ++w) {
         const auto& wall = world.walls[w];

@@ -38,3 +38,11 @@ add_test(NAME smoke.bond_tension_crack_log
                  "-DBROKEN_BONDS_REGEX=^7\\.15e-06,715,0,1,0\\.001002[45][0-9]*,0,tensile,100[01][0-9][0-9](\\.[0-9]+)?,0$"
                  -P ${_cli_dir}/check_example.cmake)
 set_tests_properties(smoke.bond_tension_crack_log PROPERTIES LABELS smoke TIMEOUT 120)
+
+# summary.json's stepping time without the first step (bench/peers reads it), after 300 steps and after 1.
+foreach(_steps 300 1)
+  add_test(NAME cli.stepping_time_${_steps}
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rockdem> -DSCENARIO=${PROJECT_SOURCE_DIR}/examples/bond_tension.toml
+                   -DOUT=${_cli_out}/stepping_time_${_steps} -DSTEPS=${_steps} -P ${_cli_dir}/check_stepping_time.cmake)
+  set_tests_properties(cli.stepping_time_${_steps} PROPERTIES LABELS cli TIMEOUT 60)
+endforeach()

@@ -1,0 +1,33 @@
+# summary.json times the stepping without the run's first step (which builds the neighbour list), for the
+# side-by-side benchmark bench/peers: `wall_seconds_first_step` lies in (0, wall_seconds], and
+# `particle_steps_per_second_after_first_step` is > 0 when more than one step ran, 0 after a single step.
+#   cmake -DEXE=<rockdem> -DSCENARIO=<file.toml> -DOUT=<dir> -DSTEPS=<n> -P check_stepping_time.cmake
+foreach(v EXE SCENARIO OUT STEPS)
+  if(NOT DEFINED ${v})
+    message(FATAL_ERROR "check_stepping_time.cmake: -D${v}=... is required")
+  endif()
+endforeach()
+file(REMOVE_RECURSE "${OUT}")
+execute_process(COMMAND "${EXE}" run "${SCENARIO}" --out "${OUT}" --quiet --set simulation.steps=${STEPS}
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc STREQUAL "0")
+  message(FATAL_ERROR "exit code ${rc}\nstderr: ${err}\nstdout: ${out}")
+endif()
+file(READ "${OUT}/summary.json" summary)
+string(JSON steps GET "${summary}" steps)
+string(JSON wall GET "${summary}" wall_seconds)
+string(JSON first GET "${summary}" wall_seconds_first_step)
+string(JSON rate GET "${summary}" particle_steps_per_second_after_first_step)
+if(NOT steps EQUAL STEPS)
+  message(FATAL_ERROR "steps = ${steps}, expected ${STEPS}")
+endif()
+if(NOT first GREATER 0 OR first GREATER wall)
+  message(FATAL_ERROR "wall_seconds_first_step = ${first} should lie in (0, wall_seconds = ${wall}]")
+endif()
+if(STEPS GREATER 1 AND NOT rate GREATER 0)
+  message(FATAL_ERROR "particle_steps_per_second_after_first_step = ${rate}, expected > 0 after ${STEPS} steps")
+endif()
+if(STEPS EQUAL 1 AND NOT rate EQUAL 0)
+  message(FATAL_ERROR "particle_steps_per_second_after_first_step = ${rate}, expected 0 after a single step")
+endif()
+message(STATUS "ok: first step ${first} s of ${wall} s, ${rate} particle-steps/s after it")
