@@ -6,6 +6,8 @@ the peers") and ../shared/PEERS.md for the set-up each peer gets.
 
   peers.py specimens WORK ROCKDEM        build the shared specimens once (rockdem packs the cells)
   peers.py run WORK ROCKDEM [--quick] [--cases A2k,B49k] [--codes rockdem,lammps] [--runs N] [--runs-1m N]
+                             [--steps-scale X] [--threads 1,2] [--omp-wait-policy passive|active|default]
+  peers.py table WORK                    print the table again from WORK/results.json
 
 Everything is in SI units except the ESyS-Particle input (mm-kg-s, 1 mm thick discs in 2D, as in
 PEERS.md). Each code runs the same particles (the same bond list where it has breakable bonds), the
@@ -58,6 +60,10 @@ ALL_CODES_NOTE = {
     "rockdem": "bonded: Eq. 13-14 bonds (kn=ks, break by force) + friction + damping 0.1 + 2 moving planes",
 }
 
+# OpenMP codes (rockdem, YADE): threads that wait at a barrier sleep instead of spinning. On a machine
+# shared with other work (load above the core count) spinning threads steal the core from the one being
+# waited for: rockdem's 2-thread A2k ran 20x slower with the default (spin) policy there.
+OMP_ENV = {"OMP_WAIT_POLICY": "passive"}
 ENV_MPI = {"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
            "OMPI_MCA_rmaps_base_oversubscribe": "1", "OMPI_MCA_btl_vader_single_copy_mechanism": "none"}
 
@@ -439,7 +445,7 @@ def run_rockdem(work, rockdem, name, meta, steps, threads):
     toml = rockdem_input(work, name, meta, steps)
     out = work / "runs" / f"rockdem_{name}_t{threads}"
     cmd = ["/usr/bin/time", "-v", rockdem, "run", str(toml), "--out", str(out), "--quiet", "--threads", str(threads)]
-    rc, text, wall = run_cmd(cmd, toml.parent, {"OMP_NUM_THREADS": str(threads), "OMP_PROC_BIND": "false"})
+    rc, text, wall = run_cmd(cmd, toml.parent, dict(OMP_ENV, OMP_NUM_THREADS=str(threads), OMP_PROC_BIND="false"))
     if rc != 0:
         return {"error": text[-2000:]}
     s = json.loads((out / "summary.json").read_text())
@@ -485,7 +491,7 @@ def run_yade(work, name, meta, steps, threads):
     script = yade_input(work, name, meta, steps)
     exe = shutil.which("yade") or "yade"
     cmd = [exe, "-j", str(threads), "-n", "-x", script.name]
-    rc, text, wall = run_cmd(cmd, script.parent, {"OMP_NUM_THREADS": str(threads)})
+    rc, text, wall = run_cmd(cmd, script.parent, dict(OMP_ENV, OMP_NUM_THREADS=str(threads)))
     m = re.search(r"YADE_TIMED steps=(\d+) seconds=([0-9.eE+-]+) bonds_start=(\d+) bonds_end=(\d+)", text)
     if not m:
         return {"error": text[-2000:]}
@@ -515,7 +521,8 @@ def cmd_run(work, rockdem, args):
     codes = args.codes.split(",") if args.codes else CODES
     runs = 1 if args.quick else args.runs
     results = []
-    header = (f"{os.cpu_count()} cores, {cpu_model()}, {mem_gib():.0f} GiB; "
+    header = (f"{os.cpu_count()} cores, {cpu_model()}, {mem_gib():.0f} GiB; OMP_WAIT_POLICY "
+              f"{OMP_ENV.get('OMP_WAIT_POLICY', 'unset')} for rockdem and YADE; "
               f"started {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, load average {loadavg()}")
     log("== " + header)
     plan = []  # (code, case run, [requested cases it stands for that the code cannot run])
@@ -550,7 +557,7 @@ def cmd_run(work, rockdem, args):
         group = [(code, case) for code, case, rc in plan if rc == run_case]
         if "rockdem" in codes and not any(c == "rockdem" for c, _ in group):
             group.insert(0, ("rockdem", run_case))  # the reference for a peer's substitute case
-        for threads in (1, 2):
+        for threads in [int(t) for t in args.threads.split(",")]:
             acc = {code: {"samples": [], "rows": [], "err": None, "load0": loadavg()} for code, _ in group}
             for k in range(n_runs):
                 for code, _ in group:
@@ -583,6 +590,8 @@ def cmd_run(work, rockdem, args):
                 results.append(res)
             (work / "results.json").write_text(json.dumps({"header": header, "results": results}, indent=1))
     footer = f"finished {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, load average {loadavg()}"
+    (work / "results.json").write_text(json.dumps({"header": header, "footer": footer, "scale": args.steps_scale,
+                                                   "results": results}, indent=1))
     table = make_table(results, header, footer, args.quick, args.steps_scale)
     (work / "peers_table.md").write_text(table)
     log("\n" + table)
@@ -604,31 +613,37 @@ def mem_gib():
 
 
 def make_table(results, header, footer, quick, scale=1.0):
+    """The short table (one line per code, case and thread count), then the details of each line."""
     ref = {(r["run_case"], r["threads"]): r["rate"] for r in results
            if r.get("code") == "rockdem" and r.get("rate")}
-    lines = [f"Machine: {header}; {footer}; steps x {scale:g}." + (" QUICK run (1 run each, fewer steps): not for quoting." if quick else ""),
+    thr_name = {"esys": "{} worker(s) + master", "lammps": "{} MPI", "liggghts": "{} MPI",
+                "yade": "{} OpenMP", "rockdem": "{} OpenMP"}
+    short = [f"Machine: {header}; {footer}; steps x {scale:g}." +
+             (" QUICK run (1 run each, fewer steps): not for quoting." if quick else ""),
              "",
-             "| code | case | N | threads/ranks | steps timed | runs | median s (min-max) | particle-steps/s | "
-             "rockdem / code | rockdem peak RSS | model and notes |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| code | case | N | threads/ranks | steps timed | particle-steps/s (median) | rockdem / code | "
+             "rockdem peak RSS | load average (1 min) before -> after |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    detail = ["", "| code | case | threads/ranks | runs | median s (min-max) | model | notes |", "|---|---|---|---|---|---|---|"]
     for r in results:
         code = r["code"]
         case = r["run_case"]
         if r.get("stands_for"):
             case += f" (also for {', '.join(r['stands_for'])}: no 2D)"
-        th = r["threads"]
-        thr = {"esys": f"{th} worker(s) + master", "lammps": f"{th} MPI", "liggghts": f"{th} MPI",
-               "yade": f"{th} OpenMP", "rockdem": f"{th} OpenMP"}[code]
+        thr = thr_name[code].format(r["threads"])
+        load = r["load"].split(" -> ")
+        load = f"{load[0].split()[0]} -> {load[1].split()[0]}" if len(load) == 2 else r["load"]
         if "rate" not in r:
-            lines.append(f"| {code} | {case} | {r['N']} | {thr} | {r['steps']} | 0 | failed: {r.get('error', '')} | | | | |")
+            short.append(f"| {code} | {case} | {r['N']:,} | {thr} | {r['steps']} | failed | | | {load} |")
+            detail.append(f"| {code} | {case} | {thr} | 0 | failed: {r.get('error', '')} | {ALL_CODES_NOTE[code]} | |")
             continue
-        rr = ref.get((r["run_case"], th))
-        ratio = "1" if code == "rockdem" else (f"{rr / r['rate']:.2f}x" if rr else "—")
+        rr = ref.get((r["run_case"], r["threads"]))
+        ratio = "1" if code == "rockdem" else (f"{rr / r['rate']:.2f}" if rr else "—")
         rss = f"{r['rss_mib']:.0f} MiB" if code == "rockdem" and r.get("rss_mib") else ""
-        lines.append(f"| {code} | {case} | {r['N']:,} | {thr} | {r['steps']} | {r['runs']} | "
-                     f"{r['median_s']:.3f} ({r['min_s']:.3f}-{r['max_s']:.3f}) | {r['rate']:.3g} | {ratio} | {rss} | "
-                     f"{ALL_CODES_NOTE[code]}; {r.get('note', '')}; load {r['load']} |")
-    return "\n".join(lines) + "\n"
+        short.append(f"| {code} | {case} | {r['N']:,} | {thr} | {r['steps']} | {r['rate']:.3g} | {ratio} | {rss} | {load} |")
+        detail.append(f"| {code} | {case} | {thr} | {r['runs']} | {r['median_s']:.3f} ({r['min_s']:.3f}-{r['max_s']:.3f}) | "
+                      f"{ALL_CODES_NOTE[code]} | {r.get('note', '')} |")
+    return "\n".join(short + detail) + "\n"
 
 
 def main():
@@ -641,10 +656,17 @@ def main():
     ap.add_argument("--codes", help="comma-separated subset of " + ",".join(CODES))
     ap.add_argument("--runs", type=int, default=3, help="runs per configuration (median taken; default 3)")
     ap.add_argument("--runs-1m", type=int, default=3, help="at most this many runs of the 1M-sphere case")
+    ap.add_argument("--omp-wait-policy", default="passive", choices=["passive", "active", "default"],
+                    help="OMP_WAIT_POLICY for rockdem and YADE (default passive; 'default': leave it unset)")
+    ap.add_argument("--threads", default="1,2", help="thread/rank counts to run (default 1,2)")
     ap.add_argument("--steps-scale", type=float, default=1.0,
                     help="multiply every case's steps (default 1: A2k 10000, A96k 500, B49k 500, M1 1000)")
     args = ap.parse_args()
     work = args.work.resolve()
+    if args.omp_wait_policy != "default":
+        OMP_ENV["OMP_WAIT_POLICY"] = args.omp_wait_policy
+    else:
+        OMP_ENV.clear()
     if args.rockdem:
         args.rockdem = str(Path(args.rockdem).resolve())
     if args.command == "specimens":
@@ -653,7 +675,7 @@ def main():
         cmd_run(work, args.rockdem, args)
     else:
         data = json.loads((work / "results.json").read_text())
-        print(make_table(data["results"], data["header"], "", False))
+        print(make_table(data["results"], data["header"], data.get("footer", ""), False, data.get("scale", 1.0)))
 
 
 if __name__ == "__main__":
