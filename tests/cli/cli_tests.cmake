@@ -44,3 +44,11 @@ add_test(NAME cli.sweep_cutting
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rockdem> -DSCENARIO=${PROJECT_SOURCE_DIR}/examples/cutting_2d.toml
                  -DOUT=${_cli_out}/sweep_cutting -P ${_cli_dir}/check_sweep.cmake)
 set_tests_properties(cli.sweep_cutting PROPERTIES LABELS cli TIMEOUT 300)
+
+# summary.json's stepping time without the first step (bench/peers reads it), after 300 steps and after 1.
+foreach(_steps 300 1)
+  add_test(NAME cli.stepping_time_${_steps}
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rockdem> -DSCENARIO=${PROJECT_SOURCE_DIR}/examples/bond_tension.toml
+                   -DOUT=${_cli_out}/stepping_time_${_steps} -DSTEPS=${_steps} -P ${_cli_dir}/check_stepping_time.cmake)
+  set_tests_properties(cli.stepping_time_${_steps} PROPERTIES LABELS cli TIMEOUT 60)
+endforeach()
