@@ -282,8 +282,11 @@ void World<D>::prepare() {
 template <int D>
 real World<D>::critical_time_step() const {
     const Index n = particles.size();
-    std::vector<PairSide> side(static_cast<std::size_t>(n));
-    std::vector<int> z(std::size_t(n), 0);
+    // Buffers kept between calls (this runs at every neighbour-list rebuild, inside the step).
+    auto& side = time_step_side_;
+    auto& z = time_step_z_;
+    side.assign(std::size_t(n), PairSide{});
+    z.assign(std::size_t(n), 0);
     for (std::size_t k = 0; k < contacts.size(); ++k) ++z[contacts.i[k]], ++z[contacts.j[k]];
     for (std::size_t k = 0; k < wall_contacts.size(); ++k) ++z[wall_contacts.i[k]];
     for (Index p = 0; p < n; ++p) {
@@ -341,10 +344,9 @@ void World<D>::step() {
     compute_contact_forces();      // Eqs. (12)-(14), each pair into its own slot
     compute_wall_contact_forces(); // the same law between particles and walls/tools
     collect_breakage_events();     // the crack log, in contact order
-    gather_forces_per_particle();  // sum the slots per particle, in a fixed order
     gather_forces_per_wall();      // reaction on each wall or tool: the measured force
-    apply_body_forces();           // gravity
-    integrate();                   // damping (15)-(16), then central differences (4)-(9)
+    gather_and_integrate();        // per particle: sum the slots in a fixed order, gravity, damping (15)-(16),
+                                   // then central differences (4)-(9)
     move_walls();                  // prescribed wall and tool motion
     time_ += dt_;
     ++step_;
@@ -419,10 +421,29 @@ void World<D>::update_neighbour_list(bool force_rebuild) {
     // Particle-wall pairs: every primitive within reach, again keeping history.
     wall_scratch_.clear();
     {
+        // A bounding sphere per segment or triangle (centroid, farthest vertex): a particle farther than its
+        // radius plus the skin from the sphere cannot be within reach of the primitive, so the closest point
+        // is only sought for the few particles near it. Planes (unbounded) are always tested.
+        const std::size_t prim_count = primitives.size();
+        primitive_bound_.resize(prim_count);
+        for (std::size_t q = 0; q < prim_count; ++q) {
+            const auto& pr = primitives[q];
+            const int nv = pr.kind == PrimitiveKind::Segment ? 2 : 3;
+            Vec<D> c{};
+            for (int v = 0; v < nv; ++v) c += pr.vertex[v] / real(nv);
+            real bound = 0;
+            for (int v = 0; v < nv; ++v) bound = std::max(bound, norm(pr.vertex[v] - c));
+            primitive_bound_[q] = {c, pr.kind == PrimitiveKind::Plane ? -1.0 : bound};
+        }
         std::size_t b = 0;
         const auto& old = wall_contacts;
         for (Index p = 0; p < n; ++p) {
             for (Index q = 0; q < Index(primitives.size()); ++q) {
+                if (const auto& [centre, bound] = primitive_bound_[std::size_t(q)]; bound >= 0) {
+                    // 1e-9 relative margin: rounding must never drop a pair the exact test below would keep
+                    const real reach = (bound + particles.radius[p] + skin_) * (1 + 1e-9);
+                    if (norm2(particles.position[p] - centre) > reach * reach) continue;
+                }
                 ClosestPoint<D> cp;
                 // A segment that yields a shared vertex to its neighbour is still a candidate: the particle
                 // may enter its face region before the next rebuild (the force step applies the ownership).
@@ -462,7 +483,8 @@ void World<D>::rebuild_adjacency() {
     for (std::size_t k = 0; k < contacts.size(); ++k) ++adjacency_start_[contacts.i[k] + 1], ++adjacency_start_[contacts.j[k] + 1];
     for (Index p = 0; p < n; ++p) adjacency_start_[p + 1] += adjacency_start_[p];
     adjacency_.resize(2 * contacts.size());
-    std::vector<Index> fill(adjacency_start_.begin(), adjacency_start_.end() - 1);
+    auto& fill = adjacency_fill_;
+    fill.assign(adjacency_start_.begin(), adjacency_start_.end() - 1);
     for (std::size_t k = 0; k < contacts.size(); ++k) {  // increasing k: each particle's entries in contact order
         adjacency_[fill[contacts.i[k]]++] = Index(2 * k);
         adjacency_[fill[contacts.j[k]]++] = Index(2 * k + 1);
@@ -665,31 +687,30 @@ void World<D>::collect_breakage_events() {
 }
 
 template <int D>
-void World<D>::gather_forces_per_particle() {
-    const Index n = particles.size();
-#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
-    for (Index p = 0; p < n; ++p) {
-        Vec<D> f{};
-        Spin<D> t{};
-        for (Index s = adjacency_start_[p]; s < adjacency_start_[p + 1]; ++s) {
-            const Index e = adjacency_[s];
-            const std::size_t k = std::size_t(e >> 1);
-            if (e & 1) {
-                f -= contacts.force[k];
-                t += contacts.torque_j[k];
-            } else {
-                f += contacts.force[k];
-                t += contacts.torque_i[k];
-            }
+inline void World<D>::gather_forces_of(Index p) {
+    Vec<D> f{};
+    Spin<D> t{};
+    const Vec<D>* force = contacts.force.data();
+    const Spin<D>* torque_i = contacts.torque_i.data();
+    const Spin<D>* torque_j = contacts.torque_j.data();
+    for (Index s = adjacency_start_[p]; s < adjacency_start_[p + 1]; ++s) {
+        const Index e = adjacency_[s];
+        const std::size_t k = std::size_t(e >> 1);
+        if (e & 1) {
+            f -= force[k];
+            t += torque_j[k];
+        } else {
+            f += force[k];
+            t += torque_i[k];
         }
-        for (Index s = wall_adjacency_start_[p]; s < wall_adjacency_start_[p + 1]; ++s) {
-            const std::size_t k = std::size_t(wall_adjacency_[s]);
-            f += wall_contacts.force[k];
-            t += wall_contacts.torque_i[k];
-        }
-        particles.force[p] = f;
-        particles.torque[p] = t;
     }
+    for (Index s = wall_adjacency_start_[p]; s < wall_adjacency_start_[p + 1]; ++s) {
+        const std::size_t k = std::size_t(wall_adjacency_[s]);
+        f += wall_contacts.force[k];
+        t += wall_contacts.torque_i[k];
+    }
+    particles.force[p] = f;
+    particles.torque[p] = t;
 }
 
 template <int D>
@@ -704,20 +725,18 @@ void World<D>::gather_forces_per_wall() {
 }
 
 template <int D>
-void World<D>::apply_body_forces() {
-    if (norm2(settings.gravity) == 0) return;
-    const Index n = particles.size();
-#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
-    for (Index p = 0; p < n; ++p) particles.force[p] += particles.mass[p] * settings.gravity;
-}
-
-template <int D>
-void World<D>::integrate() {
+void World<D>::gather_and_integrate() {
+    // One pass over the particles: the sum of the pair slots in a fixed order, gravity, damping and the
+    // central differences, each particle independent of the others (one parallel loop, one fork/join).
     const Index n = particles.size();
     const real dt = dt_;
     const DampingForm form = settings.damping_form;
+    const Vec<D> gravity = settings.gravity;
+    const bool has_gravity = norm2(gravity) != 0;
 #pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
     for (Index p = 0; p < n; ++p) {
+        gather_forces_of(p);                                                 // sum the slots per particle
+        if (has_gravity) particles.force[p] += particles.mass[p] * gravity;  // body force
         const Vec<D> v_old = particles.velocity[p];
         const Spin<D> w_old = particles.angular_velocity[p];
         Vec<D> v_new = v_old;

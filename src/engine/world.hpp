@@ -10,6 +10,7 @@
 #include "contact/contact_law.hpp"
 #include "core/vec.hpp"
 #include "engine/damping.hpp"
+#include "engine/time_step.hpp"
 #include "geometry/wall.hpp"
 #include "model/contact_list.hpp"
 #include "model/material.hpp"
@@ -123,10 +124,9 @@ private:
     void compute_contact_forces();
     void compute_wall_contact_forces();
     void collect_breakage_events();
-    void gather_forces_per_particle();
     void gather_forces_per_wall();
-    void apply_body_forces();
-    void integrate();
+    void gather_forces_of(Index p);
+    void gather_and_integrate();
     void move_walls();
 
     void rebuild_adjacency();
@@ -150,6 +150,10 @@ private:
     // 2k for particle pair k with p as i, 2k+1 with p as j; then wall pairs in wall_adjacency_.
     std::vector<Index> adjacency_start_, adjacency_;
     std::vector<Index> wall_adjacency_start_, wall_adjacency_;
+    std::vector<Index> adjacency_fill_;                           ///< rebuild_adjacency's cursor per particle
+    std::vector<std::pair<Vec<D>, real>> primitive_bound_;        ///< bounding sphere per primitive (plane: -1)
+    mutable std::vector<PairSide> time_step_side_;                ///< critical_time_step's buffers
+    mutable std::vector<int> time_step_z_;
     std::vector<std::uint8_t> break_mode_;   ///< per particle pair: BreakMode of this step
     std::vector<real> break_normal_force_, break_shear_force_;
     long breaks_this_step_ = 0;

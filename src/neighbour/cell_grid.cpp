@@ -3,9 +3,20 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace rockdem {
+
+namespace {
+
+// Cell coordinates are clamped to [0, kMaxCoord]: clamping is monotone and moves two coordinates closer, never
+// apart, so two particles within one cell width still land in the same or adjacent cells (the search stays
+// exact); only particles flung absurdly far share the border cells.
+constexpr long kCoordBits = 21;
+constexpr long kMaxCoord = (1L << kCoordBits) - 1;
+
+}  // namespace
 
 template <int D>
 void CellGrid<D>::find_pairs(const std::vector<Vec<D>>& position, const std::vector<real>& radius, real skin,
@@ -21,66 +32,137 @@ void CellGrid<D>::find_pairs(const std::vector<Vec<D>>& position, const std::vec
         for (int k = 0; k < D; ++k) lo[k] = std::min(lo[k], position[p][k]), hi[k] = std::max(hi[k], position[p][k]);
         max_radius = std::max(max_radius, radius[p]);
     }
-    // A cell at least as wide as the largest possible pair distance, so that neighbours are in adjacent cells;
-    // widened if the bounding box would need more than ~2 cells per particle (scattered particles).
-    real cell = std::max(2 * max_radius + skin, std::numeric_limits<real>::min());
-    std::array<long, D> dims{};
-    for (;;) {
-        double total = 1;
-        for (int k = 0; k < D; ++k) {
-            dims[k] = long(std::floor((hi[k] - lo[k]) / cell)) + 1;
-            total *= double(dims[k]);
-        }
-        if (total <= 2.0 * n + 64) break;
-        cell *= 1.5;
+    // A cell at least as wide as the largest possible pair distance, so that neighbours are in adjacent cells.
+    const real cell = std::max(2 * max_radius + skin, std::numeric_limits<real>::min());
+    const real inv_cell = 1.0 / cell;
+    // Dense grid (cell id = linear index) when the bounding box needs at most ~2 cells per particle; otherwise
+    // (a few particles flung far from the rest) the cells are hashed into a table of ~2N buckets, so that the
+    // cell stays small and the search O(N) whatever the spread. Two cells may then share a bucket: the
+    // distance test below is exact, and duplicates are removed per row.
+    double total = 1;
+    for (int k = 0; k < D; ++k) {
+        dims_[k] = std::min(kMaxCoord, long(std::floor((hi[k] - lo[k]) * inv_cell))) + 1;
+        total *= double(dims_[k]);
     }
-    long cell_count = 1;
-    for (int k = 0; k < D; ++k) cell_count *= dims[k];
-
-    auto cell_coord = [&](const Vec<D>& x, int k) {
-        return std::min(dims[k] - 1, long((x[k] - lo[k]) / cell));
+    hashed_ = total > 2.0 * n + 64;
+    long bucket_count = 1;
+    if (hashed_) {
+        hash_bits_ = 6;
+        while ((1L << hash_bits_) < 2L * n) ++hash_bits_;
+        bucket_count = 1L << hash_bits_;
+    } else {
+        for (int k = 0; k < D; ++k) bucket_count *= dims_[k];
+    }
+    auto coord = [&](const Vec<D>& x, int k) {
+        return std::min(dims_[k] - 1, long((x[k] - lo[k]) * inv_cell));
     };
-    particle_cell_.resize(n);
-    cell_start_.assign(std::size_t(cell_count) + 1, 0);
+    auto bucket = [&](const std::array<long, D>& q) -> long {
+        if (!hashed_) {
+            long id = 0;
+            for (int k = D - 1; k >= 0; --k) id = id * dims_[k] + q[k];
+            return id;
+        }
+        std::uint64_t key = 0;
+        for (int k = D - 1; k >= 0; --k) key = (key << kCoordBits) | std::uint64_t(q[k]);
+        return long((key * 0x9E3779B97F4A7C15ULL) >> (64 - hash_bits_));
+    };
+
+    auto cell_key = [](const std::array<long, D>& q) {
+        std::uint64_t key = 0;
+        for (int k = D - 1; k >= 0; --k) key = (key << kCoordBits) | std::uint64_t(q[k]);
+        return key;
+    };
+
+    // Counting sort of the particles by bucket (ascending particle number inside a bucket), into contiguous
+    // copies of what the search reads: particle number, cell key, position, radius.
+    particle_cell_.resize(std::size_t(n));
+    cell_start_.assign(std::size_t(bucket_count) + 1, 0);
     for (Index p = 0; p < n; ++p) {
-        long id = 0;
-        for (int k = D - 1; k >= 0; --k) id = id * dims[k] + cell_coord(position[p], k);
-        particle_cell_[p] = Index(id);
+        std::array<long, D> q{};
+        for (int k = 0; k < D; ++k) q[k] = coord(position[std::size_t(p)], k);
+        const long id = bucket(q);
+        particle_cell_[std::size_t(p)] = Index(id);
         ++cell_start_[std::size_t(id) + 1];
     }
-    for (long c = 0; c < cell_count; ++c) cell_start_[c + 1] += cell_start_[c];
-    cell_particles_.resize(n);
-    {
-        std::vector<Index> fill(cell_start_.begin(), cell_start_.end() - 1);
-        for (Index p = 0; p < n; ++p) cell_particles_[fill[particle_cell_[p]]++] = p;
+    for (long c = 0; c < bucket_count; ++c) cell_start_[std::size_t(c) + 1] += cell_start_[std::size_t(c)];
+    sorted_id_.resize(std::size_t(n)), sorted_key_.resize(std::size_t(n));
+    sorted_position_.resize(std::size_t(n)), sorted_radius_.resize(std::size_t(n));
+    fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+    for (Index p = 0; p < n; ++p) {
+        const std::size_t t = std::size_t(fill_[std::size_t(particle_cell_[std::size_t(p)])]++);
+        std::array<long, D> q{};
+        for (int k = 0; k < D; ++k) q[k] = coord(position[std::size_t(p)], k);
+        sorted_id_[t] = p, sorted_key_[t] = cell_key(q);
+        sorted_position_[t] = position[std::size_t(p)], sorted_radius_[t] = radius[std::size_t(p)];
     }
 
-    for (Index p = 0; p < n; ++p) {
-        row_.clear();
-        std::array<long, D> base{};
-        for (int k = 0; k < D; ++k) base[k] = cell_coord(position[p], k);
-        const int neighbours = D == 2 ? 9 : 27;
-        for (int m = 0; m < neighbours; ++m) {
-            std::array<long, D> q{};
+    // Each pair once: a particle meets the later particles of its own cell and all particles of the "forward"
+    // half of the adjacent cells (4 of 8 in 2D, 13 of 26 in 3D). In a hashed table a bucket may hold other
+    // cells too: only the particles whose cell key is the wanted one are taken.
+    constexpr int kForward = D == 2 ? 4 : 13;
+    std::array<std::array<long, D>, kForward> forward{};
+    {
+        int f = 0;
+        const int all = D == 2 ? 9 : 27;
+        for (int m = 0; m < all; ++m) {
+            std::array<long, D> o{};
             int mm = m;
+            for (int k = 0; k < D; ++k) o[k] = (mm % 3) - 1, mm /= 3;
+            bool later = false;  // lexicographically after (0, 0, 0), the highest axis first
+            for (int k = D - 1; k >= 0; --k)
+                if (o[k] != 0) {
+                    later = o[k] > 0;
+                    break;
+                }
+            if (later) forward[std::size_t(f++)] = o;
+        }
+    }
+    unsorted_.clear();
+    const bool hashed = hashed_;
+    auto test = [&](std::size_t s, std::size_t t, const Vec<D>& xs, real rs) {
+        const real reach = rs + sorted_radius_[t] + skin;
+        if (norm2(sorted_position_[t] - xs) < reach * reach) {
+            const Index a = sorted_id_[s], b = sorted_id_[t];
+            unsorted_.emplace_back(std::min(a, b), std::max(a, b));
+        }
+    };
+    for (std::size_t s = 0; s < std::size_t(n); ++s) {
+        const Vec<D> xs = sorted_position_[s];
+        const real rs = sorted_radius_[s];
+        const std::uint64_t key = sorted_key_[s];
+        std::array<long, D> base{};
+        for (int k = 0; k < D; ++k) base[k] = long((key >> (kCoordBits * k)) & std::uint64_t(kMaxCoord));
+        {  // own cell: the later particles of it
+            const long id = bucket(base);
+            for (std::size_t t = s + 1; t < std::size_t(cell_start_[std::size_t(id) + 1]); ++t)
+                if (!hashed || sorted_key_[t] == key) test(s, t, xs, rs);
+        }
+        for (const auto& o : forward) {
+            std::array<long, D> q{};
             bool inside = true;
             for (int k = 0; k < D; ++k) {
-                q[k] = base[k] + (mm % 3) - 1;
-                mm /= 3;
-                inside = inside && q[k] >= 0 && q[k] < dims[k];
+                q[k] = base[k] + o[k];
+                inside = inside && q[k] >= 0 && q[k] < dims_[k];
             }
             if (!inside) continue;
-            long id = 0;
-            for (int k = D - 1; k >= 0; --k) id = id * dims[k] + q[k];
-            for (Index s = cell_start_[id]; s < cell_start_[id + 1]; ++s) {
-                const Index o = cell_particles_[s];
-                if (o <= p) continue;
-                const real reach = radius[p] + radius[o] + skin;
-                if (norm2(position[o] - position[p]) < reach * reach) row_.push_back(o);
-            }
+            const long id = bucket(q);
+            const std::uint64_t want = cell_key(q);
+            for (std::size_t t = std::size_t(cell_start_[std::size_t(id)]); t < std::size_t(cell_start_[std::size_t(id) + 1]); ++t)
+                if (!hashed || sorted_key_[t] == want) test(s, t, xs, rs);
         }
-        std::sort(row_.begin(), row_.end());
-        for (Index o : row_) pairs.emplace_back(p, o);
+    }
+
+    // Sorted by (i, j): counting sort by i, then each (short) row by j.
+    row_start_.assign(std::size_t(n) + 1, 0);
+    for (const auto& pr : unsorted_) ++row_start_[std::size_t(pr.first) + 1];
+    for (Index p = 0; p < n; ++p) row_start_[std::size_t(p) + 1] += row_start_[std::size_t(p)];
+    pairs.resize(unsorted_.size());
+    fill_.assign(row_start_.begin(), row_start_.end() - 1);
+    for (const auto& pr : unsorted_) pairs[std::size_t(fill_[std::size_t(pr.first)]++)] = pr;
+    for (Index p = 0; p < n; ++p) {
+        auto first = pairs.begin() + row_start_[std::size_t(p)], last = pairs.begin() + row_start_[std::size_t(p) + 1];
+        for (auto it = first + (first != last ? 1 : 0); it < last; ++it)  // insertion sort: rows hold a few pairs
+            for (auto jt = it; jt > first && (jt - 1)->second > jt->second; --jt) std::iter_swap(jt - 1, jt);
     }
 }
 
