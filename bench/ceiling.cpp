@@ -5,19 +5,22 @@
 //   (2) arithmetic rates, compiled with the project's flags (-O3, no -march: SSE2): independent multiply-adds
 //       (add and multiply throughput), and the throughput of divisions and square roots, scalar and two per
 //       SSE2 instruction, on independent chains (the contact law is bound by these, see the ceiling section).
-// Single thread; best of several repetitions. Usage: rockdem_ceiling [megabytes per array, default 256].
+// Single thread; best of several repetitions, timed by the thread's CPU time (the machine is shared: wall time
+// would count the time the thread waits for a core). Usage: rockdem_ceiling [megabytes per array, default 256].
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <vector>
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double cpu_seconds() {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
 
 volatile double g_sink = 0;
 
@@ -25,16 +28,17 @@ template <typename F>
 double best_of(int reps, F&& f) {
     double best = 1e300;
     for (int r = 0; r < reps; ++r) {
-        const auto t0 = Clock::now();
+        const double t0 = cpu_seconds();
         f();
-        best = std::min(best, seconds_since(t0));
+        best = std::min(best, cpu_seconds() - t0);
     }
     return best;
 }
 
-// 8 independent accumulators: a + b * c, repeated (add and multiply throughput, no FMA: -ffp-contract=off).
+// 16 independent accumulators x = x m + c (a multiply and an add each; no FMA: -ffp-contract=off), enough
+// chains to cover the 6-cycle latency of the pair: the add and multiply throughput.
 [[gnu::noinline]] double mul_add_chains(long iterations) {
-    double a[8] = {1, 2, 3, 4, 5, 6, 7, 8};
+    double a[16] = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16};
     const double m = 0.999999, c = 1e-7;
     for (long k = 0; k < iterations; ++k)
         for (double& x : a) x = x * m + c;
@@ -45,6 +49,16 @@ double best_of(int reps, F&& f) {
 
 // 8 independent division chains x = c / x (reciprocal-like), scalar code the compiler may pair into SSE2.
 [[gnu::noinline]] double division_chains(long iterations) {
+    double a[8] = {1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7, 1.8};
+    for (long k = 0; k < iterations; ++k)
+        for (double& x : a) x = 1.0000001 / x;
+    double s = 0;
+    for (double x : a) s += x;
+    return s;
+}
+
+// The same, kept scalar (one divsd per division, as in most of the engine's code).
+[[gnu::noinline, gnu::optimize("no-tree-vectorize", "no-tree-slp-vectorize")]] double scalar_division_chains(long iterations) {
     double a[8] = {1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7, 1.8};
     for (long k = 0; k < iterations; ++k)
         for (double& x : a) x = 1.0000001 / x;
@@ -103,15 +117,18 @@ int main(int argc, char** argv) {
     double r = 0;
     const double t_ma = best_of(reps, [&] { r += mul_add_chains(iters); });
     const double t_div = best_of(reps, [&] { r += division_chains(iters / 10); });
+    const double t_sdiv = best_of(reps, [&] { r += scalar_division_chains(iters / 10); });
     const double t_sqrt = best_of(reps, [&] { r += sqrt_chains(iters / 10); });
     const double t_lat = best_of(reps, [&] { r += division_latency(iters / 10); });
     g_sink = r;
-    const double ops_ma = 8.0 * double(iters), ops_div = 8.0 * double(iters / 10);
-    std::printf("arithmetic (1 thread, SSE2 as compiled, 8 independent chains)\n");
+    const double ops_ma = 16.0 * double(iters), ops_div = 8.0 * double(iters / 10);
+    std::printf("arithmetic (1 thread, SSE2 as compiled, 16 (multiply-add) / 8 independent chains)\n");
     std::printf("  multiply + add    : %6.2f Gflop/s (%.3f ns per multiply-add pair)\n", 2 * ops_ma / t_ma * 1e-9,
                 t_ma / ops_ma * 1e9);
     std::printf("  division          : %6.3f G/s     (%.3f ns each, throughput)\n", ops_div / t_div * 1e-9,
                 t_div / ops_div * 1e9);
+    std::printf("  division, scalar  : %6.3f G/s     (%.3f ns each, throughput)\n", ops_div / t_sdiv * 1e-9,
+                t_sdiv / ops_div * 1e9);
     std::printf("  square root (+add): %6.3f G/s     (%.3f ns each, throughput)\n", ops_div / t_sqrt * 1e-9,
                 t_sqrt / ops_div * 1e9);
     std::printf("  division latency : %6.3f ns (one dependent chain)\n", t_lat / double(iters / 10) * 1e9);

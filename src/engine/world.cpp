@@ -693,16 +693,13 @@ inline void World<D>::gather_forces_of(Index p) {
     const Vec<D>* force = contacts.force.data();
     const Spin<D>* torque_i = contacts.torque_i.data();
     const Spin<D>* torque_j = contacts.torque_j.data();
+    // Branch-free (which side of a pair p is on alternates unpredictably): f + (-1) F is bit for bit f - F.
     for (Index s = adjacency_start_[p]; s < adjacency_start_[p + 1]; ++s) {
         const Index e = adjacency_[s];
         const std::size_t k = std::size_t(e >> 1);
-        if (e & 1) {
-            f -= force[k];
-            t += torque_j[k];
-        } else {
-            f += force[k];
-            t += torque_i[k];
-        }
+        const bool as_j = e & 1;
+        f += (as_j ? -1.0 : 1.0) * force[k];
+        t += (as_j ? torque_j : torque_i)[k];
     }
     for (Index s = wall_adjacency_start_[p]; s < wall_adjacency_start_[p + 1]; ++s) {
         const std::size_t k = std::size_t(wall_adjacency_[s]);

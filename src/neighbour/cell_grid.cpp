@@ -6,6 +6,10 @@
 #include <cstdint>
 #include <limits>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 namespace rockdem {
 
 namespace {
@@ -117,48 +121,81 @@ void CellGrid<D>::find_pairs(const std::vector<Vec<D>>& position, const std::vec
             if (later) forward[std::size_t(f++)] = o;
         }
     }
-    unsorted_.clear();
     const bool hashed = hashed_;
-    auto test = [&](std::size_t s, std::size_t t, const Vec<D>& xs, real rs) {
-        const real reach = rs + sorted_radius_[t] + skin;
-        if (norm2(sorted_position_[t] - xs) < reach * reach) {
-            const Index a = sorted_id_[s], b = sorted_id_[t];
-            unsorted_.emplace_back(std::min(a, b), std::max(a, b));
+    // The search is split over the threads in contiguous ranges of the sorted particles, each thread into a
+    // buffer of its own (kept between calls); the pairs are then put in (i, j) order, which does not depend on
+    // how the work was split: the list is the same for any thread count.
+    auto search = [&](std::size_t s_begin, std::size_t s_end, std::vector<std::pair<Index, Index>>& out) {
+        out.clear();
+        auto test = [&](std::size_t s, std::size_t t, const Vec<D>& xs, real rs) {
+            const real reach = rs + sorted_radius_[t] + skin;
+            if (norm2(sorted_position_[t] - xs) < reach * reach) {
+                const Index a = sorted_id_[s], b = sorted_id_[t];
+                out.emplace_back(std::min(a, b), std::max(a, b));
+            }
+        };
+        for (std::size_t s = s_begin; s < s_end; ++s) {
+            const Vec<D> xs = sorted_position_[s];
+            const real rs = sorted_radius_[s];
+            const std::uint64_t key = sorted_key_[s];
+            std::array<long, D> base{};
+            for (int k = 0; k < D; ++k) base[k] = long((key >> (kCoordBits * k)) & std::uint64_t(kMaxCoord));
+            {  // own cell: the later particles of it
+                const long id = bucket(base);
+                for (std::size_t t = s + 1; t < std::size_t(cell_start_[std::size_t(id) + 1]); ++t)
+                    if (!hashed || sorted_key_[t] == key) test(s, t, xs, rs);
+            }
+            for (const auto& o : forward) {
+                std::array<long, D> q{};
+                bool inside = true;
+                for (int k = 0; k < D; ++k) {
+                    q[k] = base[k] + o[k];
+                    inside = inside && q[k] >= 0 && q[k] < dims_[k];
+                }
+                if (!inside) continue;
+                const long id = bucket(q);
+                const std::uint64_t want = cell_key(q);
+                for (std::size_t t = std::size_t(cell_start_[std::size_t(id)]); t < std::size_t(cell_start_[std::size_t(id) + 1]); ++t)
+                    if (!hashed || sorted_key_[t] == want) test(s, t, xs, rs);
+            }
         }
     };
-    for (std::size_t s = 0; s < std::size_t(n); ++s) {
-        const Vec<D> xs = sorted_position_[s];
-        const real rs = sorted_radius_[s];
-        const std::uint64_t key = sorted_key_[s];
-        std::array<long, D> base{};
-        for (int k = 0; k < D; ++k) base[k] = long((key >> (kCoordBits * k)) & std::uint64_t(kMaxCoord));
-        {  // own cell: the later particles of it
-            const long id = bucket(base);
-            for (std::size_t t = s + 1; t < std::size_t(cell_start_[std::size_t(id) + 1]); ++t)
-                if (!hashed || sorted_key_[t] == key) test(s, t, xs, rs);
-        }
-        for (const auto& o : forward) {
-            std::array<long, D> q{};
-            bool inside = true;
-            for (int k = 0; k < D; ++k) {
-                q[k] = base[k] + o[k];
-                inside = inside && q[k] >= 0 && q[k] < dims_[k];
+    constexpr int kMaxParts = 64;
+    std::array<std::vector<std::pair<Index, Index>>*, kMaxParts> part{};
+    int parts = 1;
+    part[0] = &unsorted_;
+#ifdef _OPENMP
+    if (n >= 1024 && omp_get_max_threads() > 1 && !omp_in_parallel()) {
+#pragma omp parallel
+        {
+            static thread_local std::vector<std::pair<Index, Index>> own;  // reused: no allocation once warm
+            const int threads = std::min(omp_get_num_threads(), kMaxParts), me = omp_get_thread_num();
+            if (me < threads) {
+                const std::size_t chunk = (std::size_t(n) + std::size_t(threads) - 1) / std::size_t(threads);
+                const std::size_t b0 = std::min(std::size_t(n), std::size_t(me) * chunk);
+                std::vector<std::pair<Index, Index>>& out = me == 0 ? unsorted_ : own;
+                search(b0, std::min(std::size_t(n), b0 + chunk), out);
+                part[std::size_t(me)] = &out;
             }
-            if (!inside) continue;
-            const long id = bucket(q);
-            const std::uint64_t want = cell_key(q);
-            for (std::size_t t = std::size_t(cell_start_[std::size_t(id)]); t < std::size_t(cell_start_[std::size_t(id) + 1]); ++t)
-                if (!hashed || sorted_key_[t] == want) test(s, t, xs, rs);
+#pragma omp single
+            parts = threads;
         }
-    }
+    } else
+#endif
+        search(0, std::size_t(n), unsorted_);
 
     // Sorted by (i, j): counting sort by i, then each (short) row by j.
     row_start_.assign(std::size_t(n) + 1, 0);
-    for (const auto& pr : unsorted_) ++row_start_[std::size_t(pr.first) + 1];
+    std::size_t total_pairs = 0;
+    for (int t = 0; t < parts; ++t) {
+        total_pairs += part[std::size_t(t)]->size();
+        for (const auto& pr : *part[std::size_t(t)]) ++row_start_[std::size_t(pr.first) + 1];
+    }
     for (Index p = 0; p < n; ++p) row_start_[std::size_t(p) + 1] += row_start_[std::size_t(p)];
-    pairs.resize(unsorted_.size());
+    pairs.resize(total_pairs);
     fill_.assign(row_start_.begin(), row_start_.end() - 1);
-    for (const auto& pr : unsorted_) pairs[std::size_t(fill_[std::size_t(pr.first)]++)] = pr;
+    for (int t = 0; t < parts; ++t)
+        for (const auto& pr : *part[std::size_t(t)]) pairs[std::size_t(fill_[std::size_t(pr.first)]++)] = pr;
     for (Index p = 0; p < n; ++p) {
         auto first = pairs.begin() + row_start_[std::size_t(p)], last = pairs.begin() + row_start_[std::size_t(p) + 1];
         for (auto it = first + (first != last ? 1 : 0); it < last; ++it)  // insertion sort: rows hold a few pairs
