@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "core/threads.hpp"
+#include "neighbour/cell_grid.hpp"
 #include "scenario/cutting.hpp"
 #include "specimen/packing.hpp"
 #include "support/world_builder.hpp"
@@ -71,4 +72,33 @@ TEST(Determinism, OneAndTwoThreadsGiveIdenticalBits) {
     EXPECT_EQ(std::memcmp(&one.world.walls[0].force, &two.world.walls[0].force, sizeof(Vec2)), 0);
     const real e1 = one.world.kinetic_energy(), e2 = two.world.kinetic_energy();
     EXPECT_EQ(std::memcmp(&e1, &e2, sizeof(real)), 0);
+}
+
+TEST(Determinism, NeighbourSearchIsTheSameForAnyThreadCountAndSpread) {
+    // 3,000 discs in a 60 mm square (above the threaded search's 1,024) plus a few flung 2 m away, so that
+    // the grid is hashed: 1 and 2 threads must give exactly the brute-force list.
+    const int before = thread_count();
+    std::vector<Vec2> x;
+    std::vector<real> r;
+    std::uint64_t state = 12345;
+    auto uniform = [&state] {  // splitmix64
+        state += 0x9E3779B97F4A7C15ULL;
+        std::uint64_t z = state;
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+        return double((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+    };
+    for (int k = 0; k < 3000; ++k) x.push_back(Vec2{{0.06 * uniform(), 0.06 * uniform()}}), r.push_back(0.0005 + 0.0005 * uniform());
+    for (int k = 0; k < 3; ++k) x.push_back(Vec2{{2.0 + 0.001 * k, -1.5}}), r.push_back(0.0008);
+    std::vector<std::pair<Index, Index>> reference, one, two;
+    brute_force_pairs<2>(x, r, 1e-4, reference);
+    CellGrid<2> grid;
+    set_thread_count(1);
+    grid.find_pairs(x, r, 1e-4, one);
+    set_thread_count(2);
+    grid.find_pairs(x, r, 1e-4, two);
+    set_thread_count(before);
+    ASSERT_GT(reference.size(), 3000u);
+    EXPECT_EQ(one, reference);
+    EXPECT_EQ(two, reference);
 }
