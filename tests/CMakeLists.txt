@@ -30,6 +30,7 @@ add_executable(rockdem_tests
   scenario/test_calibration.cpp
   scenario/test_unstable_run.cpp
   specimen/test_bond_strength_spread.cpp
+  specimen/test_residual_stress.cpp
 )
 target_link_libraries(rockdem_tests PRIVATE rockdem::core GTest::gtest_main)
 target_include_directories(rockdem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

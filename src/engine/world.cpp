@@ -187,6 +187,36 @@ long World<D>::bond_touching_pairs(real gap_tolerance) {
 }
 
 template <int D>
+real World<D>::pair_mean_stress(real volume) const {
+    if (!(volume > 0)) return 0.0;
+    real virial = 0;  // sum of F_n d, F_n positive in tension
+    for (std::size_t k = 0; k < contacts.size(); ++k) {
+        if (!contacts.bonded(k)) continue;
+        const Index a = contacts.i[k], b = contacts.j[k];
+        const real d = norm(particles.position[b] - particles.position[a]);
+        virial += interactions.by_pair_index(contacts.pair[k]).normal_stiffness * (d - contacts.bond_length[k]) * d;
+    }
+    std::vector<std::pair<Index, Index>> pairs;
+    CellGrid<D> grid;
+    grid.find_pairs(particles.position, particles.radius, 0.0, pairs);
+    auto before = [&](std::size_t k, Index a, Index b) { return contacts.i[k] < a || (contacts.i[k] == a && contacts.j[k] < b); };
+    for (auto [a, b] : pairs) {
+        std::size_t lo = 0, hi = contacts.size();  // the list is sorted by (i, j)
+        while (lo < hi) {
+            const std::size_t mid = (lo + hi) / 2;
+            if (before(mid, a, b)) lo = mid + 1;
+            else hi = mid;
+        }
+        if (lo < contacts.size() && contacts.i[lo] == a && contacts.j[lo] == b && contacts.bonded(lo)) continue;
+        const real d = norm(particles.position[b] - particles.position[a]);
+        const real overlap = particles.radius[a] + particles.radius[b] - d;
+        const ContactParams& p = interactions.get(particles.material[a], particles.material[b]);
+        if (overlap > 0 && p.defined) virial -= p.normal_stiffness * overlap * d;
+    }
+    return -virial / (real(D) * volume);
+}
+
+template <int D>
 void World<D>::add_bond(Index a, Index b) {
     if (a == b || a < 0 || b < 0 || a >= particles.size() || b >= particles.size())
         throw InputError("", "bonds", fmt::format("cannot bond particles {} and {}", a, b));

@@ -86,6 +86,11 @@ public:
     /// material pair has a bond strength. Each bond is installed stress-free (d0 = current distance).
     /// Returns the number of bonds made.
     long bond_touching_pairs(real gap_tolerance);
+    /// Mean stress of the particle-pair forces in the present positions, sigma_m = -(1 / (D V)) sum F_n d over
+    /// the bonded pairs (F_n = k_n (d - d0), Eq. 13) and the unbonded overlapping ones (F_n = -k_n overlap),
+    /// compression positive [Pa] (2D: forces per metre over an area V in m^2). V: the specimen's area or volume.
+    /// The residual stress of a freshly bonded specimen (zero when every overlapping pair is bonded).
+    real pair_mean_stress(real volume) const;
     /// Bond one pair explicitly (stress-free at the current positions).
     void add_bond(Index i, Index j);
 

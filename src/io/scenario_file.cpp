@@ -706,6 +706,7 @@ void read_specimen(TableReader& root, World<D>& w, Scenario& sc,
     std::vector<real> radii;
     std::vector<std::uint8_t> fixed;
     std::vector<Index> materials_of;
+    real domain_volume = 0;  // the generated packing's domain (0: imported)
     if (r.has("file")) {
         std::string path = r.string("file");
         if (!path.empty() && path[0] != '/' && !root.file().empty())
@@ -811,6 +812,7 @@ void read_specimen(TableReader& root, World<D>& w, Scenario& sc,
         } catch (const InputError& e) {
             throw InputError(root.file(), e.key(), e.reason());
         }
+        domain_volume = domain_measure(spec);
         positions = std::move(pk.position);
         radii = std::move(pk.radius);
         fixed.assign(radii.size(), 0);
@@ -846,6 +848,18 @@ void read_specimen(TableReader& root, World<D>& w, Scenario& sc,
     sc.specimen["gap_tolerance"] = tolerance;
     sc.specimen["bonds"] = bonds;
     sc.specimen["coordination_number"] = 2.0 * real(bonds) / real(positions.size());
+    // The residual stress after bonding: bonds are stress-free, so only unbonded overlaps (none when the
+    // gap tolerance bonds every overlapping pair) leave any. V: the generated domain, or the particles' box.
+    real volume = domain_volume;
+    if (!(volume > 0)) {
+        Vec<D> lo = positions[0], hi = positions[0];
+        for (std::size_t k = 0; k < positions.size(); ++k)
+            for (int c = 0; c < D; ++c)
+                lo[c] = std::min(lo[c], positions[k][c] - radii[k]), hi[c] = std::max(hi[c], positions[k][c] + radii[k]);
+        volume = 1;
+        for (int c = 0; c < D; ++c) volume *= hi[c] - lo[c];
+    }
+    sc.specimen["residual_mean_stress"] = w.pair_mean_stress(volume);
     r.finish();
 }
 
