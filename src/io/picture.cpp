@@ -201,8 +201,9 @@ void draw_triangle_wall(cairo_t* cr, const std::vector<std::array<Pixel, 3>>& tr
         for (std::size_t f = 0; f < faces.size(); ++f)
             for (int i = 0; i < 3; ++i) {
                 const Pixel &a = faces[f][i], &b = faces[f][(i + 1) % 3];
-                auto key = std::minmax(pixel_key(a), pixel_key(b));
-                Edge& e = edges[{key.first, key.second}];
+                // (std::minmax of two temporaries would return references to them: keep the keys alive)
+                const PixelKey ka = pixel_key(a), kb = pixel_key(b);
+                Edge& e = edges[{std::min(ka, kb), std::max(ka, kb)}];
                 e.a = a, e.b = b, ++e.count, e.facing += facing[f];
             }
         set_colour(cr, kWall);
