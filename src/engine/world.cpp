@@ -604,13 +604,7 @@ void World<D>::compute_contact_forces() {
         const std::uint8_t state = contacts.state[k];
         const bool may_touch = (state & kBonded) || distance < g.contact_distance;
         if (!may_touch || distance == 0) {  // apart and unbonded: no force, no spring
-            contacts.state[k] = std::uint8_t(state & ~(kTouching | kFresh));
-            contacts.shear_displacement[k] = Vec<D>{};
-            contacts.normal_force[k] = 0;
-            contacts.force[k] = Vec<D>{};
-            contacts.torque_i[k] = Spin<D>{};
-            contacts.torque_j[k] = Spin<D>{};
-            contacts.energy[k] = 0;
+            contacts.separate(k);
             continue;
         }
         g.normal = d / distance;
@@ -746,13 +740,7 @@ void World<D>::compute_wall_contacts_of_particle(Index i) {
         const std::size_t k = std::size_t(wall_adjacency_[s]);
         const WallTouch& t = wall_touch_[k];
         if (!t.active) {
-            wall_contacts.state[k] = std::uint8_t(wall_contacts.state[k] & ~(kTouching | kFresh));
-            wall_contacts.shear_displacement[k] = Vec<D>{};
-            wall_contacts.normal_force[k] = 0;
-            wall_contacts.force[k] = Vec<D>{};
-            wall_contacts.torque_i[k] = Spin<D>{};
-            wall_contacts.torque_j[k] = Spin<D>{};
-            wall_contacts.energy[k] = 0;
+            wall_contacts.separate(k);
             continue;
         }
         const auto& wall = walls[primitives[wall_contacts.j[k]].wall];

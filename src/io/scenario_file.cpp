@@ -852,12 +852,9 @@ void read_specimen(TableReader& root, World<D>& w, Scenario& sc,
     // gap tolerance bonds every overlapping pair) leave any. V: the generated domain, or the particles' box.
     real volume = domain_volume;
     if (!(volume > 0)) {
-        Vec<D> lo = positions[0], hi = positions[0];
-        for (std::size_t k = 0; k < positions.size(); ++k)
-            for (int c = 0; c < D; ++c)
-                lo[c] = std::min(lo[c], positions[k][c] - radii[k]), hi[c] = std::max(hi[c], positions[k][c] + radii[k]);
+        const Bounds<D> box = particle_bounds(w.particles);
         volume = 1;
-        for (int c = 0; c < D; ++c) volume *= hi[c] - lo[c];
+        for (int c = 0; c < D; ++c) volume *= box.hi[c] - box.lo[c];
     }
     sc.specimen["residual_mean_stress"] = w.pair_mean_stress(volume);
     r.finish();

@@ -46,6 +46,17 @@ struct ContactList {
         shear_displacement.resize(n), normal_force.resize(n), force.resize(n), torque_i.resize(n);
         torque_j.resize(n), energy.resize(n);
     }
+    /// Slot k carries nothing this step (apart and unbonded, or yielded): no force, no torque, no energy, and
+    /// its tangential spring and touching/fresh bits are cleared (the bond bit is kept as it is).
+    void separate(std::size_t k) {
+        state[k] = std::uint8_t(state[k] & ~(kTouching | kFresh));
+        shear_displacement[k] = Vec<D>{};
+        normal_force[k] = 0;
+        force[k] = Vec<D>{};
+        torque_i[k] = Spin<D>{};
+        torque_j[k] = Spin<D>{};
+        energy[k] = 0;
+    }
     /// Append a fresh slot with no history.
     void push_back(Index a, Index b, std::int32_t pair_index) {
         i.push_back(a), j.push_back(b), pair.push_back(pair_index), state.push_back(0), bond_length.push_back(0);

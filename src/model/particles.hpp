@@ -3,7 +3,9 @@
 // Eqs. (4)-(9): between steps n-1 and n the store holds x^n, v^(n-1/2) and w^(n-1/2).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -50,6 +52,24 @@ inline void disc_or_sphere_mass(real density, real radius, real thickness, real&
         mass = density * 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
         inertia = 0.4 * mass * radius * radius;
     }
+}
+
+/// Axis-aligned box holding every particle (centre +- radius) [m].
+template <int D>
+struct Bounds {
+    Vec<D> lo, hi;
+};
+
+template <int D>
+Bounds<D> particle_bounds(const ParticleStore<D>& p) {
+    Bounds<D> b;
+    for (int k = 0; k < D; ++k) b.lo[k] = std::numeric_limits<real>::max(), b.hi[k] = -b.lo[k];
+    for (Index i = 0; i < p.size(); ++i)
+        for (int k = 0; k < D; ++k) {
+            b.lo[k] = std::min(b.lo[k], p.position[i][k] - p.radius[i]);
+            b.hi[k] = std::max(b.hi[k], p.position[i][k] + p.radius[i]);
+        }
+    return b;
 }
 
 }  // namespace rockdem

@@ -15,23 +15,6 @@ namespace rockdem {
 namespace {
 
 template <int D>
-struct Bounds {
-    Vec<D> lo, hi;
-};
-
-template <int D>
-Bounds<D> particle_bounds(const ParticleStore<D>& p) {
-    Bounds<D> b;
-    for (int k = 0; k < D; ++k) b.lo[k] = std::numeric_limits<real>::max(), b.hi[k] = -b.lo[k];
-    for (Index i = 0; i < p.size(); ++i)
-        for (int k = 0; k < D; ++k) {
-            b.lo[k] = std::min(b.lo[k], p.position[i][k] - p.radius[i]);
-            b.hi[k] = std::max(b.hi[k], p.position[i][k] + p.radius[i]);
-        }
-    return b;
-}
-
-template <int D>
 real mean_displacement(const ParticleStore<D>& p, const std::vector<Index>& group, int axis) {
     if (group.empty()) return 0;
     real s = 0;
