@@ -418,7 +418,8 @@ void World<D>::update_neighbour_list(bool force_rebuild) {
             for (int v = 0; v < 3; ++v)
                 max_wall_move = std::max(max_wall_move, norm(primitives[q].vertex[v] - primitive_at_build_[q][v]));
         const real max_move = std::sqrt(max_move2);
-        if (2 * max_move <= skin_ && max_move + max_wall_move <= skin_) return;
+        if (2 * max_move <= skin_ && max_move + max_wall_move <= skin_) return;  // no pair can have closed
+        if (contact_list_still_valid(max_move, max_wall_move)) return;             // fast particles, but alone
     }
     ++rebuilds_;
 
@@ -500,10 +501,80 @@ void World<D>::update_neighbour_list(bool force_rebuild) {
     primitive_at_build_.resize(primitives.size());
     for (std::size_t q = 0; q < primitives.size(); ++q) primitive_at_build_[q] = primitives[q].vertex;
     rebuild_adjacency();
+    compute_clearances();
     break_mode_.assign(contacts.size(), 0);
     break_normal_force_.assign(contacts.size(), 0);
     break_shear_force_.assign(contacts.size(), 0);
     if (prepared_) check_time_step_after_rebuild();
+}
+
+// A pair (i, j) that is not in the list had a gap of at least max(e_i, e_j) at the last rebuild, where
+// e_i = clearance_[i] >= skin: it cannot have closed while d_i + d_j <= max(e_i, e_j), d being the distance
+// each particle has moved since. A particle with d_i + max_move <= e_i is therefore safe with every other one;
+// among the rest, the two largest d must not sum beyond the skin. A particle and a wall primitive not in its
+// list: d_i + max_wall_move <= wall_clearance_[i]. Taken only when the plain half-skin test fails: in a cut,
+// a few discs ejected at up to ~100 m/s would otherwise force a rebuild every 3 steps.
+template <int D>
+bool World<D>::contact_list_still_valid(real max_move, real max_wall_move) const {
+    real first = 0, second = 0;  // the two largest displacements of the particles not safe on their own
+    for (Index p = 0; p < particles.size(); ++p) {
+        const real d = norm(particles.position[p] - position_at_build_[p]);
+        if (d + max_wall_move > wall_clearance_[p]) return false;
+        if (d + max_move <= clearance_[p]) continue;
+        if (d > first)
+            second = first, first = d;
+        else if (d > second)
+            second = d;
+    }
+    return first + second <= skin_;
+}
+
+// The clearances of the particles fast enough that they alone would use up the skin within ~100 steps
+// (the others keep the skin, which is always a valid bound): their gaps to the particles and wall primitives
+// outside their own lists, searched a few cells around them (CellGrid::clearance).
+template <int D>
+void World<D>::compute_clearances() {
+    const Index n = particles.size();
+    clearance_.assign(std::size_t(n), skin_);
+    wall_clearance_.assign(std::size_t(n), skin_);
+    if (!(dt_ > 0)) return;
+    const real fast_speed = skin_ / (200 * dt_);
+    constexpr int kRings = D == 2 ? 3 : 2;  // 7 x 7 or 5 x 5 x 5 cells
+    for (Index p = 0; p < n; ++p) {
+        if (norm(particles.velocity[p]) <= fast_speed) continue;
+        const Vec<D>& x = particles.position[p];
+        const real r = particles.radius[p];
+        auto in_list = [&](Index other) {
+            for (Index s = adjacency_start_[p]; s < adjacency_start_[p + 1]; ++s) {
+                const std::size_t k = std::size_t(adjacency_[s] >> 1);
+                if (contacts.i[k] == other || contacts.j[k] == other) return true;
+            }
+            return false;
+        };
+        clearance_[p] = std::max(skin_, grid_.clearance(x, r, p, kRings, in_list));
+        real wall_gap = std::numeric_limits<real>::max();
+        Index s = wall_adjacency_start_[p];
+        for (Index q = 0; q < Index(primitives.size()); ++q) {
+            if (s < wall_adjacency_start_[p + 1] && wall_contacts.j[std::size_t(wall_adjacency_[s])] == q) {
+                ++s;  // in the list (its slots are sorted by primitive)
+                continue;
+            }
+            const auto& pr = primitives[q];
+            real distance = 0;
+            switch (pr.kind) {
+                case PrimitiveKind::Plane: distance = dot(x - pr.vertex[0], pr.normal); break;
+                case PrimitiveKind::Segment:
+                    distance = norm(closest_point_on_segment<D>(x, pr.vertex[0], pr.vertex[1]).point - x);
+                    break;
+                case PrimitiveKind::Triangle:
+                    if constexpr (D == 3)
+                        distance = norm(closest_point_on_triangle(x, pr.vertex[0], pr.vertex[1], pr.vertex[2]).point - x);
+                    break;
+            }
+            wall_gap = std::min(wall_gap, distance - r);
+        }
+        wall_clearance_[p] = std::max(skin_, wall_gap);
+    }
 }
 
 template <int D>

@@ -136,6 +136,8 @@ private:
     void move_walls();
 
     void rebuild_adjacency();
+    void compute_clearances();
+    bool contact_list_still_valid(real max_move, real max_wall_move) const;
     void check_time_step_after_rebuild();
     real wall_contact_geometry(std::size_t k, ContactGeometry<D>& g, Vec<D>& point, bool& active) const;
     bool closest_point_on_primitive(Index prim, const Vec<D>& x, ClosestPoint<D>& cp) const;
@@ -152,6 +154,10 @@ private:
     ContactList<D> wall_scratch_;  ///< the same for the wall pairs, so that each keeps a buffer of its own size
     std::vector<Vec<D>> position_at_build_;
     std::vector<std::array<Vec<D>, 3>> primitive_at_build_;
+    /// Per particle, at the last rebuild: a lower bound on its gap to every particle (wall primitive) that is
+    /// not in its list, never below the skin. Above the skin only for particles fast enough to matter
+    /// (compute_clearances), so that a chip flying alone does not force a rebuild every few steps.
+    std::vector<real> clearance_, wall_clearance_;
     // CSR adjacency: for particle p, entries [adjacency_start_[p], adjacency_start_[p+1]) of adjacency_:
     // 2k for particle pair k with p as i, 2k+1 with p as j; then wall pairs in wall_adjacency_.
     std::vector<Index> adjacency_start_, adjacency_;

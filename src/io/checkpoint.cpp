@@ -98,6 +98,7 @@ struct CheckpointAccess {
         for (const auto& s : w.notices) o.string(s);
         o.array(w.position_at_build_);
         o.array(w.primitive_at_build_);
+        o.array(w.clearance_), o.array(w.wall_clearance_);
         o.array(w.kinetic_energy_h_);
     }
 
@@ -171,6 +172,11 @@ struct CheckpointAccess {
         for (std::uint64_t k = 0; k < notices; ++k) w.notices.push_back(in.string());
         in.array(w.position_at_build_, "positions at the last rebuild", un);
         in.array(w.primitive_at_build_, "primitives at the last rebuild", w.primitives.size());
+        in.array(w.clearance_, "clearances at the last rebuild", un);
+        in.array(w.wall_clearance_, "wall clearances at the last rebuild", un);
+        for (Index k = 0; k < n; ++k)
+            if (!(w.clearance_[k] >= w.skin_) || !(w.wall_clearance_[k] >= w.skin_))
+                in.fail(fmt::format("particle {} has a clearance below the skin", k));
         in.array(w.kinetic_energy_h_, "kinetic energies", un);
 
         // What follows from the state above: the per-particle adjacency of the contact lists and the

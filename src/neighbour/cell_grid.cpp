@@ -23,11 +23,33 @@ constexpr long kMaxCoord = (1L << kCoordBits) - 1;
 }  // namespace
 
 template <int D>
+std::array<long, D> CellGrid<D>::cell_of(const Vec<D>& x) const {
+    std::array<long, D> q{};
+    for (int k = 0; k < D; ++k) q[k] = std::clamp(long((x[k] - lo_[k]) * inv_cell_), 0L, dims_[k] - 1);
+    return q;
+}
+
+template <int D>
+long CellGrid<D>::bucket_of(const std::array<long, D>& q) const {
+    if (!hashed_) {
+        long id = 0;
+        for (int k = D - 1; k >= 0; --k) id = id * dims_[k] + q[k];
+        return id;
+    }
+    std::uint64_t key = 0;
+    for (int k = D - 1; k >= 0; --k) key = (key << kCoordBits) | std::uint64_t(q[k]);
+    return long((key * 0x9E3779B97F4A7C15ULL) >> (64 - hash_bits_));
+}
+
+template <int D>
 void CellGrid<D>::find_pairs(const std::vector<Vec<D>>& position, const std::vector<real>& radius, real skin,
                              std::vector<std::pair<Index, Index>>& pairs) {
     pairs.clear();
     const Index n = Index(position.size());
-    if (n < 2) return;
+    if (n < 2) {
+        sorted_id_.clear();  // clearance() then sees no particle
+        return;
+    }
 
     Vec<D> lo, hi;
     for (int k = 0; k < D; ++k) lo[k] = std::numeric_limits<real>::max(), hi[k] = -lo[k];
@@ -57,19 +79,11 @@ void CellGrid<D>::find_pairs(const std::vector<Vec<D>>& position, const std::vec
     } else {
         for (int k = 0; k < D; ++k) bucket_count *= dims_[k];
     }
+    lo_ = lo, cell_ = cell, inv_cell_ = inv_cell, max_radius_ = max_radius;
     auto coord = [&](const Vec<D>& x, int k) {
         return std::min(dims_[k] - 1, long((x[k] - lo[k]) * inv_cell));
     };
-    auto bucket = [&](const std::array<long, D>& q) -> long {
-        if (!hashed_) {
-            long id = 0;
-            for (int k = D - 1; k >= 0; --k) id = id * dims_[k] + q[k];
-            return id;
-        }
-        std::uint64_t key = 0;
-        for (int k = D - 1; k >= 0; --k) key = (key << kCoordBits) | std::uint64_t(q[k]);
-        return long((key * 0x9E3779B97F4A7C15ULL) >> (64 - hash_bits_));
-    };
+    auto bucket = [&](const std::array<long, D>& q) -> long { return bucket_of(q); };
 
     auto cell_key = [](const std::array<long, D>& q) {
         std::uint64_t key = 0;

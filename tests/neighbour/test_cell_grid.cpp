@@ -348,7 +348,7 @@ TEST(CellGrid, PolygonContactSurvivesVertexToFaceCrossing) {
         // Apex (0, 0); the faces slope 0.06, so the face regions start 59 um either side of the apex line.
         w.add_polyline("tool", {v2(-10e-3, -0.6e-3), v2(10e-3, -0.6e-3), v2(0, 0)}, true, 0);
         w.prepare();
-        for (long n = 0; n < 1800; ++n) {  // 0.18 mm of travel: 3 rebuilds, past the region border
+        for (long n = 0; n < 1800; ++n) {  // 0.18 mm of travel, past the region border at 59 um
             const Vec2 x = w.particles.position[0];
             real d_min = 1e9;
             for (const auto& pr : w.primitives)
@@ -362,8 +362,107 @@ TEST(CellGrid, PolygonContactSurvivesVertexToFaceCrossing) {
             ASSERT_NEAR(norm(w.particles.force[0]), expected, 1e-9 * expected)
                 << "direction " << direction << ", step " << n << ", x = " << x[0];
         }
-        EXPECT_GE(w.neighbour_rebuilds(), 3);
+        // A lone particle needs a rebuild only once it has moved a full skin (no other particle can have
+        // closed in on it): the first build and one at 0.1 mm.
+        EXPECT_GE(w.neighbour_rebuilds(), 2);
     }
+}
+
+// ---- Clearances: particles flying fast and alone ----------------------------------------------------
+
+/// CellGrid::clearance against brute force: never above the smallest gap to a particle it must not skip,
+/// and equal to it whenever that particle lies within the searched cells' guaranteed reach.
+template <int D>
+void expect_clearance_is_a_tight_lower_bound(const Cloud<D>& c, real skin, const char* what) {
+    CellGrid<D> grid;
+    Pairs pairs;
+    grid.find_pairs(c.x, c.r, skin, pairs);
+    const real r_max = *std::max_element(c.r.begin(), c.r.end());
+    const real cell = 2 * r_max + skin;
+    const Index n = Index(c.x.size());
+    long exact = 0;
+    for (int rings : {1, 2, 3}) {
+        for (Index p = 0; p < n; ++p) {
+            auto skip = [&](Index j) { return (j + p) % 5 == 0; };  // an arbitrary set of partners
+            real truth = 1e300;
+            for (Index j = 0; j < n; ++j)
+                if (j != p && !skip(j)) truth = std::min(truth, norm(c.x[j] - c.x[p]) - c.r[p] - c.r[j]);
+            const real bound = grid.clearance(c.x[p], c.r[p], p, rings, skip);
+            ASSERT_LE(bound, truth) << what << ", particle " << p << ", rings " << rings;
+            if (truth < rings * cell - c.r[p] - r_max) {
+                ASSERT_EQ(bound, truth) << what << ", particle " << p << ", rings " << rings;
+                ++exact;
+            }
+        }
+    }
+    EXPECT_GT(exact, n) << what;  // the exact branch was exercised
+}
+
+TEST(CellGrid, ClearanceIsATightLowerBound) {
+    for (unsigned seed : {1u, 2u}) {
+        expect_clearance_is_a_tight_lower_bound(uniform_cloud<2>(300, 0.1, seed), 1e-4, "sparse 2D");
+        expect_clearance_is_a_tight_lower_bound(uniform_cloud<3>(300, 0.04, seed), 1e-4, "sparse 3D");
+        expect_clearance_is_a_tight_lower_bound(clustered_cloud<2>(seed), 1e-4, "clustered 2D (hashed)");
+        expect_clearance_is_a_tight_lower_bound(clustered_cloud<3>(seed), 1e-4, "clustered 3D (hashed)");
+    }
+}
+
+/// A resting cluster of discs (spheres) between planes, and three discs fired at 100 m/s: one into the
+/// cluster from 40 mm away, one at a plane 35 mm away, one away from everything. Every step the touching
+/// pairs must be exactly those of brute force (no contact missed), while the Verlet list is rebuilt far
+/// less often than the plain half-skin rule would (that rule: every skin / (2 v dt) = 6 steps) while the
+/// fired discs fly alone, the first 3000 steps.
+template <int D>
+void fast_lone_particles_test(int per_side, long steps, long& rebuilds_in_flight) {
+    SmallWorldParams prm;
+    prm.friction_coefficient = 0.5;
+    prm.normal_stiffness = prm.shear_stiffness = D == 2 ? 2e10 : 2e6;
+    World<D> w = small_world<D>(prm);
+    w.settings.auto_time_step = false;
+    w.settings.time_step = 1e-7;
+    const real spacing = 2.7e-3, side = per_side * spacing, r = 1.2e-3;
+    const int count = D == 2 ? per_side * per_side : per_side * per_side * per_side;
+    for (int c = 0; c < count; ++c) {
+        int rest = c;
+        Vec<D> x{};
+        for (int k = 0; k < D; ++k) x[k] = ((rest % per_side) + 0.5) * spacing, rest /= per_side;
+        add_ball<D>(w, x, r);
+    }
+    Vec<D> centre{};
+    for (int k = 0; k < D; ++k) centre[k] = 0.5 * side;
+    Vec<D> x_in = centre, v_in{}, x_wall = centre, v_wall{}, x_away = centre, v_away{};
+    x_in[0] = -40e-3, v_in[0] = 100.0;                          // into the cluster
+    x_wall[D - 1] = -5e-3, v_wall[D - 1] = -100.0;              // at the plane y (z) = -40 mm
+    x_away[0] = side + 10e-3, v_away[0] = 100.0;                // away from everything
+    const Index into = add_ball<D>(w, x_in, r, v_in);
+    const Index at_wall = add_ball<D>(w, x_wall, r, v_wall);
+    add_ball<D>(w, x_away, r, v_away);
+    Vec<D> plane{}, up{};
+    plane[D - 1] = -40e-3, up[D - 1] = 1;
+    w.add_plane("floor", plane, up, 0);
+    w.prepare();
+    long pair_touches = 0, wall_touches = 0;
+    for (long s = 0; s < steps; ++s) {
+        check_step_against_brute_force(w, s, pair_touches, wall_touches);
+        if (::testing::Test::HasFatalFailure()) return;
+        if (s == 2999) rebuilds_in_flight = w.neighbour_rebuilds();
+    }
+    EXPECT_LT(w.particles.velocity[into][0], 50.0) << "the disc fired into the cluster hit it";
+    EXPECT_GT(w.particles.velocity[at_wall][D - 1], 0.0) << "the disc fired at the plane bounced";
+    EXPECT_GT(pair_touches, 0);
+    EXPECT_GT(wall_touches, 0);
+}
+
+TEST(CellGrid, FastLoneParticlesNeverMissAContactAndRarelyForceARebuild2D) {
+    long rebuilds = 0;
+    fast_lone_particles_test<2>(6, 6000, rebuilds);
+    EXPECT_LT(rebuilds, 50);  // measured: 13; the half-skin rule alone: 500
+}
+
+TEST(CellGrid, FastLoneParticlesNeverMissAContactAndRarelyForceARebuild3D) {
+    long rebuilds = 0;
+    fast_lone_particles_test<3>(4, 6000, rebuilds);
+    EXPECT_LT(rebuilds, 50);  // measured: 24
 }
 
 }  // namespace
