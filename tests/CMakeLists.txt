@@ -15,6 +15,7 @@ add_executable(rockdem_tests
   engine/test_mesh_contact.cpp        # spheres on triangle meshes: shared edges and vertices
   contact/test_bond_breakage.cpp      # P8, P9
   neighbour/test_cell_grid.cpp        # P16
+  neighbour/test_space_filling_curve.cpp
   geometry/test_wall.cpp
   geometry/test_stl.cpp
   io/test_scenario_file.cpp

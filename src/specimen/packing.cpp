@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "core/random.hpp"
 #include "neighbour/cell_grid.hpp"
+#include "neighbour/space_filling_curve.hpp"
 
 namespace rockdem {
 
@@ -198,6 +199,17 @@ Packing<D> generate_packing(const PackingSpec<D>& s) {
         }
     }
     // No final clamp: particles at the boundary may stand out by about one overlap (the soft boundary).
+
+    // Numbered along a space-filling curve (cells one particle wide), for locality in the run.
+    {
+        const std::vector<Index> order = space_filling_curve_order<D>(pk.position, 2 * s.radius_max);
+        std::vector<Vec<D>> position(static_cast<std::size_t>(n));
+        std::vector<real> radius(static_cast<std::size_t>(n));
+        for (long p = 0; p < n; ++p)
+            position[std::size_t(p)] = pk.position[std::size_t(order[std::size_t(p)])],
+            radius[std::size_t(p)] = pk.radius[std::size_t(order[std::size_t(p)])];
+        pk.position = std::move(position), pk.radius = std::move(radius);
+    }
 
     // Statistics at the final size.
     grid.find_pairs(pk.position, pk.radius, 0.0, pairs);
