@@ -17,6 +17,13 @@ option(ROCKDEM_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 
 include(cmake/Warnings.cmake)
 
+# Floating point stays IEEE (no -ffast-math: results must not depend on the compiler's reassociation), but
+# sqrt need not set errno and no operation traps: that lets the compiler inline sqrt without a library
+# fallback branch and schedule the arithmetic freely. Neither flag changes any computed value.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  add_compile_options(-fno-math-errno -fno-trapping-math)
+endif()
+
 if(ROCKDEM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -294,7 +294,7 @@ std::size_t held(const ParticleStore<D>& p) {
 template <int D>
 std::size_t held(const ContactList<D>& c) {
     return held(c.i) + held(c.j) + held(c.pair) + held(c.state) + held(c.bond_length) + held(c.shear_displacement) +
-           held(c.normal_force) + held(c.force) + held(c.torque_i) + held(c.torque_j) + held(c.energy);
+           held(c.normal_force) + held(c.force) + held(c.torque_i) + held(c.torque_j);
 }
 
 template <int D>

@@ -14,6 +14,7 @@ add_executable(rockdem_tests
   engine/test_determinism.cpp         # bitwise identical for any thread count
   engine/test_mesh_contact.cpp        # spheres on triangle meshes: shared edges and vertices
   contact/test_bond_breakage.cpp      # P8, P9
+  contact/test_contact_law.cpp
   neighbour/test_cell_grid.cpp        # P16
   neighbour/test_space_filling_curve.cpp
   geometry/test_wall.cpp

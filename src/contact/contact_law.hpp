@@ -3,6 +3,7 @@
 // its history (state bits, tangential spring), and receives the force on particle i.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 #include "core/vec.hpp"
@@ -27,7 +28,6 @@ template <int D>
 struct ContactResponse {
     Vec<D> force_on_i{};       ///< F = n F_n + F_T, Eq. (12)
     real normal_force = 0;     ///< F_n, positive in tension
-    real energy = 0;           ///< elastic energy of the pair's springs
     BreakMode broke = BreakMode::None;
     real normal_force_at_break = 0;  ///< trial F_n when the bond broke
     real shear_force_at_break = 0;   ///< trial |F_T| when the bond broke
@@ -39,17 +39,28 @@ template <int D>
 inline Vec<D> rotate_into_contact_plane(const Vec<D>& u, const Vec<D>& n) {
     const real len2 = norm2(u);
     if (len2 == 0) return u;
-    Vec<D> v = u - dot(u, n) * n;
-    const real v2 = norm2(v);
-    if (v2 == 0) return Vec<D>{};
-    return v * std::sqrt(len2 / v2);
+    if constexpr (D == 2) {
+        // The contact "plane" is the line of the tangent t = (-n_y, n_x): u becomes +-|u| t, the sign of u.t.
+        const Vec<D> t{{-n[1], n[0]}};
+        const real along = dot(u, t);
+        if (along == 0) return Vec<D>{};
+        return std::copysign(std::sqrt(len2), along) * t;
+    } else {
+        Vec<D> v = u - dot(u, n) * n;
+        const real v2 = norm2(v);
+        if (v2 == 0) return Vec<D>{};
+        return v * std::sqrt(len2 / v2);
+    }
 }
 
+/// Elastic energy of a pair's springs, from what the slot keeps: F_n^2 / (2 k_n) + k_t |u_t|^2 / 2 (after a
+/// Coulomb slip u_t is the cut-back spring, so this is |F_T|^2 / (2 k_t)). Computed when asked for (an
+/// observable), not in every step.
 template <int D>
-inline real spring_energy(const ContactParams& p, real normal_force, const Vec<D>& shear_force) {
+inline real spring_energy(const ContactParams& p, real normal_force, const Vec<D>& shear_displacement) {
     real e = 0;
     if (p.normal_stiffness > 0) e += 0.5 * normal_force * normal_force / p.normal_stiffness;
-    if (p.shear_stiffness > 0) e += 0.5 * norm2(shear_force) / p.shear_stiffness;
+    e += 0.5 * p.shear_stiffness * norm2(shear_displacement);
     return e;
 }
 
@@ -69,13 +80,12 @@ inline ContactResponse<D> frictional_contact(const ContactParams& p, const Conta
     r.normal_force = -p.normal_stiffness * overlap;  // Eq. (13), compression only
     Vec<D> shear = p.shear_stiffness * shear_displacement;
     const real limit = p.friction_coefficient * std::abs(r.normal_force);  // Coulomb
-    const real shear_magnitude = norm(shear);
-    if (shear_magnitude > limit) {  // sliding: the spring is cut back to the friction limit
-        shear = shear * (limit / shear_magnitude);
+    const real shear2 = norm2(shear);
+    if (shear2 > limit * limit) {  // sliding: the spring is cut back to the friction limit
+        shear = shear * (limit / std::sqrt(shear2));
         shear_displacement = shear / p.shear_stiffness;
     }
     r.force_on_i = r.normal_force * g.normal + shear;
-    r.energy = spring_energy(p, r.normal_force, shear);
     return r;
 }
 
@@ -105,20 +115,19 @@ template <int D>
     if (s & kBonded) {
         const real normal_force = p.normal_stiffness * (g.distance - bond_length);  // Eq. (13)
         const Vec<D> shear = p.shear_stiffness * u;                                  // Eq. (13)
-        const real shear_magnitude = norm(shear);
+        const real shear_limit = strength_factor * p.bond_shear_strength;
         const bool tensile_break = normal_force > strength_factor * p.bond_tensile_strength;  // Eq. (14)
-        const bool shear_break = shear_magnitude > strength_factor * p.bond_shear_strength;   // Eq. (14)
+        const bool shear_break = norm2(shear) > shear_limit * shear_limit;                   // Eq. (14): |F_T| > R_t
         if (!tensile_break && !shear_break) {
             s |= kTouching;
             r.normal_force = normal_force;
             r.force_on_i = normal_force * g.normal + shear;
-            r.energy = spring_energy(p, normal_force, shear);
         } else {
             s &= std::uint8_t(~kBonded);
             r = frictional_contact(p, g, u, s);
             r.broke = tensile_break ? (shear_break ? BreakMode::TensileAndShear : BreakMode::Tensile) : BreakMode::Shear;
             r.normal_force_at_break = normal_force;
-            r.shear_force_at_break = shear_magnitude;
+            r.shear_force_at_break = norm(shear);
         }
     } else {
         r = frictional_contact(p, g, u, s);

@@ -697,7 +697,6 @@ void World<D>::compute_contact_forces() {
         contacts.force[k] = res.force_on_i;
         contacts.torque_i[k] = cross(arm_i, res.force_on_i);
         contacts.torque_j[k] = cross(arm_j, -res.force_on_i);
-        contacts.energy[k] = res.energy;
         if (res.broke != BreakMode::None) {
             break_mode_[k] = std::uint8_t(res.broke);
             break_normal_force_[k] = res.normal_force_at_break;
@@ -834,7 +833,6 @@ void World<D>::compute_wall_contacts_of_particle(Index i) {
         wall_contacts.force[k] = res.force_on_i;
         wall_contacts.torque_i[k] = cross(arm_i, res.force_on_i);
         wall_contacts.torque_j[k] = cross(point - wall.centre, -res.force_on_i);
-        wall_contacts.energy[k] = res.energy;
     }
 }
 
@@ -969,8 +967,9 @@ real World<D>::kinetic_energy() const {
 template <int D>
 real World<D>::elastic_energy() const {
     real e = 0;
-    for (real k : contacts.energy) e += k;
-    for (real k : wall_contacts.energy) e += k;
+    for (const ContactList<D>* list : {&contacts, &wall_contacts})
+        for (std::size_t k = 0; k < list->size(); ++k)
+            e += spring_energy(interactions.by_pair_index(list->pair[k]), list->normal_force[k], list->shear_displacement[k]);
     return e;
 }
 

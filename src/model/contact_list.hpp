@@ -34,7 +34,6 @@ struct ContactList {
     std::vector<Vec<D>> force;             ///< F = n F_n + F_T acting on i (j receives -F) [N] (2D: N/m)
     std::vector<Spin<D>> torque_i;         ///< (c - x_i) x F [N m]
     std::vector<Spin<D>> torque_j;         ///< (c - x_j) x (-F); for a wall, about the wall's reference point
-    std::vector<real> energy;              ///< elastic energy stored in the pair's springs [J] (2D: J/m)
 
     std::size_t size() const { return i.size(); }
     bool bonded(std::size_t k) const { return state[k] & kBonded; }
@@ -44,9 +43,9 @@ struct ContactList {
     void resize(std::size_t n) {
         i.resize(n), j.resize(n), pair.resize(n), state.resize(n), bond_length.resize(n), bond_strength_factor.resize(n, 1.0f);
         shear_displacement.resize(n), normal_force.resize(n), force.resize(n), torque_i.resize(n);
-        torque_j.resize(n), energy.resize(n);
+        torque_j.resize(n);
     }
-    /// Slot k carries nothing this step (apart and unbonded, or yielded): no force, no torque, no energy, and
+    /// Slot k carries nothing this step (apart and unbonded, or yielded): no force, no torque, and
     /// its tangential spring and touching/fresh bits are cleared (the bond bit is kept as it is).
     void separate(std::size_t k) {
         state[k] = std::uint8_t(state[k] & ~(kTouching | kFresh));
@@ -55,14 +54,13 @@ struct ContactList {
         force[k] = Vec<D>{};
         torque_i[k] = Spin<D>{};
         torque_j[k] = Spin<D>{};
-        energy[k] = 0;
     }
     /// Append a fresh slot with no history.
     void push_back(Index a, Index b, std::int32_t pair_index) {
         i.push_back(a), j.push_back(b), pair.push_back(pair_index), state.push_back(0), bond_length.push_back(0);
         bond_strength_factor.push_back(1.0f);
         shear_displacement.push_back({}), normal_force.push_back(0), force.push_back({});
-        torque_i.push_back({}), torque_j.push_back({}), energy.push_back(0);
+        torque_i.push_back({}), torque_j.push_back({});
     }
     /// Append slot k of another list, with all its history.
     void push_back_copy(const ContactList& o, std::size_t k) {
@@ -70,7 +68,7 @@ struct ContactList {
         bond_length.push_back(o.bond_length[k]), bond_strength_factor.push_back(o.bond_strength_factor[k]);
         shear_displacement.push_back(o.shear_displacement[k]);
         normal_force.push_back(o.normal_force[k]), force.push_back(o.force[k]);
-        torque_i.push_back(o.torque_i[k]), torque_j.push_back(o.torque_j[k]), energy.push_back(o.energy[k]);
+        torque_i.push_back(o.torque_i[k]), torque_j.push_back(o.torque_j[k]);
     }
 };
 

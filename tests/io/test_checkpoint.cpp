@@ -158,7 +158,6 @@ void expect_identical(const World<D>& a, const World<D>& b) {
     EXPECT_TRUE(same_bits(a.contacts.state, b.contacts.state));
     EXPECT_TRUE(same_bits(a.contacts.force, b.contacts.force));
     EXPECT_TRUE(same_bits(a.contacts.shear_displacement, b.contacts.shear_displacement));
-    EXPECT_TRUE(same_bits(a.contacts.energy, b.contacts.energy));
     ASSERT_EQ(a.wall_contacts.size(), b.wall_contacts.size());
     EXPECT_TRUE(same_bits(a.wall_contacts.force, b.wall_contacts.force));
     EXPECT_TRUE(same_bits(a.wall_contacts.shear_displacement, b.wall_contacts.shear_displacement));

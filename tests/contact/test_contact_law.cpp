@@ -1,0 +1,74 @@
+// The pieces of the contact law that the pair loop leans on: the tangential spring carried into the new
+// contact plane (2D has its own, cheaper form, which must agree with the general one), and the spring energy
+// computed from what a slot keeps (F_n and u_t) instead of in every step.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "contact/contact_law.hpp"
+
+namespace rockdem::test {
+namespace {
+
+/// The general rule, written out: remove the normal part, restore the length.
+template <int D>
+Vec<D> general_rotation(const Vec<D>& u, const Vec<D>& n) {
+    const real len2 = norm2(u);
+    if (len2 == 0) return u;
+    const Vec<D> v = u - dot(u, n) * n;
+    const real v2 = norm2(v);
+    return v2 == 0 ? Vec<D>{} : v * std::sqrt(len2 / v2);
+}
+
+TEST(ContactLaw, TwoDimensionalSpringRotationAgreesWithTheGeneralRule) {
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<real> angle(0, 2 * std::numbers::pi), small(-0.05, 0.05), length(1e-9, 1e-4);
+    real worst = 0;
+    for (int trial = 0; trial < 10000; ++trial) {
+        const real a = angle(rng), turn = small(rng), l = length(rng);
+        const Vec2 n_old{{std::cos(a), std::sin(a)}}, n_new{{std::cos(a + turn), std::sin(a + turn)}};
+        const real side = trial % 2 ? 1.0 : -1.0;
+        const Vec2 u = side * l * Vec2{{-n_old[1], n_old[0]}};  // a spring in the old contact plane
+        const Vec2 fast = rotate_into_contact_plane<2>(u, n_new), slow = general_rotation<2>(u, n_new);
+        worst = std::max(worst, norm(fast - slow) / l);
+        ASSERT_NEAR(norm(fast), l, 1e-15 * l);                   // length kept
+        ASSERT_NEAR(dot(fast, n_new), 0.0, 1e-15 * l);           // in the new plane
+        ASSERT_GT(dot(fast, u), 0.0);                            // turned with the pair, not flipped
+    }
+    EXPECT_LT(worst, 1e-14);
+    // Degenerate springs: none, and one along the normal (no tangential part left).
+    EXPECT_EQ(norm(rotate_into_contact_plane<2>(Vec2{}, Vec2{{1, 0}})), 0.0);
+    EXPECT_EQ(norm(rotate_into_contact_plane<2>(Vec2{{3e-6, 0}}, Vec2{{1, 0}})), 0.0);
+    EXPECT_EQ(norm(rotate_into_contact_plane<3>(Vec3{{0, 0, 3e-6}}, Vec3{{0, 0, 1}})), 0.0);
+}
+
+TEST(ContactLaw, ThreeDimensionalSpringRotationKeepsLengthAndPlane) {
+    const Vec3 n{{0.6, 0.0, 0.8}};
+    const Vec3 u{{1e-6, 2e-6, 0.5e-6}};
+    const Vec3 r = rotate_into_contact_plane<3>(u, n);
+    EXPECT_NEAR(norm(r), norm(u), 1e-15 * norm(u));
+    EXPECT_NEAR(dot(r, n), 0.0, 1e-15 * norm(u));
+}
+
+TEST(ContactLaw, SpringEnergyFromTheSlotState) {
+    ContactParams p;
+    p.normal_stiffness = 2e10, p.shear_stiffness = 1e10;
+    // A bond stretched by 1 um and sheared by (3, 4) um: F_n = 2e4, |u_t| = 5 um.
+    EXPECT_DOUBLE_EQ(spring_energy<2>(p, 2e4, Vec2{{3e-6, 4e-6}}), 0.5 * 2e10 * 1e-12 + 0.5 * 1e10 * 25e-12);
+    // The energy the law leaves in a sliding contact is |F_T|^2 / (2 k_t) at the Coulomb limit.
+    p.friction_coefficient = 0.5;
+    ContactGeometry<2> g;
+    g.normal = Vec2{{1, 0}}, g.distance = 1.999e-3, g.contact_distance = 2e-3;  // 1 um overlap: F_n = -2e4
+    g.tangential_increment = Vec2{{0, 10e-6}};                                  // far beyond the limit
+    Vec2 u{};
+    std::uint8_t state = 0;
+    const auto r = elastic_brittle_contact<2>(p, g, 0.0, u, state);
+    const real limit = 0.5 * 2e4;
+    EXPECT_NEAR(std::abs(r.force_on_i[1]), limit, 1e-9 * limit);
+    EXPECT_NEAR(spring_energy<2>(p, r.normal_force, u), 0.5 * 2e10 * 1e-12 + limit * limit / (2 * 1e10), 1e-12);
+}
+
+}  // namespace
+}  // namespace rockdem::test
