@@ -24,18 +24,30 @@ Spin<D> zero() {
     return Spin<D>{};
 }
 
-// Rotate a unit quaternion q = (w, x, y, z) by the incremental rotation vector dtheta of Eq. (9).
+// Rotate a unit quaternion q = (w, x, y, z) by the incremental rotation vector dtheta of Eq. (9): q <- r q with
+// r = (cos(a/2), sin(a/2) dtheta / a), a = |dtheta|. A step turns a particle by far less than 0.01 rad, where the
+// series of cos(a/2) and sin(a/2)/a to a^4 are exact in double precision (the next terms are below 3e-17): no
+// square root, sine or cosine per particle and step. The product is brought back to unit length by one Newton
+// step for 1/sqrt(|p|^2), exact to rounding since |p|^2 - 1 is itself of the order of the rounding.
 std::array<real, 4> rotate_quaternion(const std::array<real, 4>& q, const Vec3& dtheta) {
-    const real angle = norm(dtheta);
-    if (angle == 0) return q;
-    const real s = std::sin(0.5 * angle) / angle, c = std::cos(0.5 * angle);
+    const real a2 = norm2(dtheta);
+    if (a2 == 0) return q;
+    real s, c;  // sin(a/2) / a and cos(a/2)
+    if (a2 < 1e-4) {
+        constexpr real k24 = 1.0 / 24, k80 = 1.0 / 80, k8 = 1.0 / 8, k48 = 1.0 / 48;
+        s = 0.5 * (1 - a2 * k24 * (1 - a2 * k80));  // 1/2 - a^2/48 + a^4/3840
+        c = 1 - a2 * k8 * (1 - a2 * k48);           // 1 - a^2/8 + a^4/384
+    } else {
+        const real a = std::sqrt(a2);
+        s = std::sin(0.5 * a) / a, c = std::cos(0.5 * a);
+    }
     const std::array<real, 4> r{c, dtheta[0] * s, dtheta[1] * s, dtheta[2] * s};
     std::array<real, 4> p{r[0] * q[0] - r[1] * q[1] - r[2] * q[2] - r[3] * q[3],
                           r[0] * q[1] + r[1] * q[0] + r[2] * q[3] - r[3] * q[2],
                           r[0] * q[2] - r[1] * q[3] + r[2] * q[0] + r[3] * q[1],
                           r[0] * q[3] + r[1] * q[2] - r[2] * q[1] + r[3] * q[0]};
-    const real len = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2] + p[3] * p[3]);
-    for (real& v : p) v /= len;
+    const real scale = 1.5 - 0.5 * (p[0] * p[0] + p[1] * p[1] + p[2] * p[2] + p[3] * p[3]);
+    for (real& v : p) v *= scale;
     return p;
 }
 
@@ -283,6 +295,7 @@ void World<D>::prepare() {
     for (real r : particles.radius) min_radius = std::min(min_radius, r);
     skin_ = settings.neighbour_skin > 0 ? settings.neighbour_skin : 0.1 * min_radius;
     kinetic_energy_h_.assign(std::size_t(particles.size()), 0.0);
+    compute_inverse_masses();
     update_neighbour_list(true);
 
     const real estimate = critical_time_step();
@@ -393,6 +406,8 @@ void World<D>::update_neighbour_list(bool force_rebuild) {
     if (!force_rebuild) {
         real max_move2 = 0;
         bool finite = true;
+        // A max and an and: exact, so the same for any thread count.
+#pragma omp parallel for schedule(static) reduction(max : max_move2) reduction(&& : finite) if (n >= kMinParallelItems)
         for (Index p = 0; p < n; ++p) {
             const real d2 = norm2(particles.position[p] - position_at_build_[p]);
             finite = finite && std::isfinite(d2);
@@ -516,17 +531,35 @@ void World<D>::update_neighbour_list(bool force_rebuild) {
 // a few discs ejected at up to ~100 m/s would otherwise force a rebuild every 3 steps.
 template <int D>
 bool World<D>::contact_list_still_valid(real max_move, real max_wall_move) const {
-    real first = 0, second = 0;  // the two largest displacements of the particles not safe on their own
-    for (Index p = 0; p < particles.size(); ++p) {
-        const real d = norm(particles.position[p] - position_at_build_[p]);
-        if (d + max_wall_move > wall_clearance_[p]) return false;
-        if (d + max_move <= clearance_[p]) continue;
-        if (d > first)
-            second = first, first = d;
-        else if (d > second)
-            second = d;
+    // The two largest displacements of the particles not safe on their own, per thread and then merged: the
+    // two largest values of a set do not depend on how it was split, so neither does the answer.
+    real first = 0, second = 0;
+    bool walls_ok = true;
+    auto keep = [](real d, real& a, real& b) {
+        if (d > a)
+            b = a, a = d;
+        else if (d > b)
+            b = d;
+    };
+    const Index n = particles.size();
+#pragma omp parallel if (n >= kMinParallelItems)
+    {
+        real my_first = 0, my_second = 0;
+        bool my_walls_ok = true;
+#pragma omp for schedule(static) nowait
+        for (Index p = 0; p < n; ++p) {
+            const real d = norm(particles.position[p] - position_at_build_[p]);
+            my_walls_ok = my_walls_ok && d + max_wall_move <= wall_clearance_[p];
+            if (d + max_move > clearance_[p]) keep(d, my_first, my_second);
+        }
+#pragma omp critical(rockdem_list_valid)
+        {
+            walls_ok = walls_ok && my_walls_ok;
+            keep(my_first, first, second);
+            keep(my_second, first, second);
+        }
     }
-    return first + second <= skin_;
+    return walls_ok && first + second <= skin_;
 }
 
 // The clearances of the particles fast enough that they alone would use up the skin within ~100 steps
@@ -540,6 +573,7 @@ void World<D>::compute_clearances() {
     if (!(dt_ > 0)) return;
     const real fast_speed = skin_ / (200 * dt_);
     constexpr int kRings = D == 2 ? 3 : 2;  // 7 x 7 or 5 x 5 x 5 cells
+#pragma omp parallel for schedule(dynamic, 64) if (n >= kMinParallelItems)
     for (Index p = 0; p < n; ++p) {
         if (norm(particles.velocity[p]) <= fast_speed) continue;
         const Vec<D>& x = particles.position[p];
@@ -577,6 +611,16 @@ void World<D>::compute_clearances() {
     }
 }
 
+// 1/m and 1/I, once: the integration multiplies by them, as a division by m would (Vec / s is
+// Vec * (1 / s)), so the bits are those of dividing in every step.
+template <int D>
+void World<D>::compute_inverse_masses() {
+    const std::size_t n = std::size_t(particles.size());
+    inverse_mass_.resize(n), inverse_inertia_.resize(n);
+    for (std::size_t p = 0; p < n; ++p)
+        inverse_mass_[p] = 1.0 / particles.mass[p], inverse_inertia_[p] = 1.0 / particles.inertia[p];
+}
+
 template <int D>
 void World<D>::rebuild_adjacency() {
     const Index n = particles.size();
@@ -595,6 +639,9 @@ void World<D>::rebuild_adjacency() {
     for (Index p = 0; p < n; ++p) wall_adjacency_start_[p + 1] += wall_adjacency_start_[p];
     wall_adjacency_.resize(wall_contacts.size());
     for (std::size_t k = 0; k < wall_contacts.size(); ++k) wall_adjacency_[k] = Index(k);  // already sorted by particle
+    wall_particles_.clear();
+    for (Index p = 0; p < n; ++p)
+        if (wall_adjacency_start_[p + 1] > wall_adjacency_start_[p]) wall_particles_.push_back(p);
 }
 
 template <int D>
@@ -659,7 +706,7 @@ void World<D>::compute_contact_forces() {
     const auto& r = particles.radius;
     const long count = long(contacts.size());
     long breaks = 0;
-#pragma omp parallel for schedule(static) reduction(+ : breaks) if (count >= kMinParallelItems)
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : breaks) if (count >= kMinParallelItems)
     for (long kk = 0; kk < count; ++kk) {
         const std::size_t k = std::size_t(kk);
         const Index i = contacts.i[k], j = contacts.j[k];
@@ -716,12 +763,11 @@ template <int D>
 void World<D>::compute_wall_contact_forces() {
     // Grows only when the list grew at a rebuild; no allocation in a step otherwise.
     if (wall_touch_.size() < wall_contacts.size()) wall_touch_.resize(wall_contacts.size());
-    const Index n = particles.size();
-    const long count = long(wall_contacts.size());
+    const long count = long(wall_particles_.size());
     // One particle's wall contacts on one thread: the mesh ownership rule and the spring handover read and
     // write several slots of the same particle, never those of another one.
 #pragma omp parallel for schedule(static) if (count >= kMinParallelItems)
-    for (Index p = 0; p < n; ++p) compute_wall_contacts_of_particle(p);
+    for (long k = 0; k < count; ++k) compute_wall_contacts_of_particle(wall_particles_[std::size_t(k)]);
 }
 
 template <int D>
@@ -899,7 +945,7 @@ void World<D>::gather_and_integrate() {
     const DampingForm form = settings.damping_form;
     const Vec<D> gravity = settings.gravity;
     const bool has_gravity = norm2(gravity) != 0;
-#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
+#pragma omp parallel for schedule(dynamic, 256) if (n >= kMinParallelItems)
     for (Index p = 0; p < n; ++p) {
         gather_forces_of(p);                                                 // sum the slots per particle
         if (has_gravity) particles.force[p] += particles.mass[p] * gravity;  // body force
@@ -918,12 +964,12 @@ void World<D>::gather_and_integrate() {
                 const Material& mat = materials[particles.material[p]];
                 const Vec<D>& f = particles.force[p];
                 const Vec<D> f_damp = damping_force(form, mat.translational_damping, f, v_old);  // Eq. (16)
-                const Vec<D> acceleration = (f + f_damp) / particles.mass[p];                     // Eqs. (4), (15)
+                const Vec<D> acceleration = (f + f_damp) * inverse_mass_[p];                      // Eqs. (4), (15)
                 v_new = v_old + acceleration * dt;                                                // Eq. (5)
                 if (!particles.rotation_locked[p]) {
                     const Spin<D>& t = particles.torque[p];
                     const Spin<D> t_damp = damping_force(form, mat.rotational_damping, t, w_old);   // Eq. (16)
-                    const Spin<D> angular_acceleration = (t + t_damp) * (1.0 / particles.inertia[p]);  // Eq. (7)
+                    const Spin<D> angular_acceleration = (t + t_damp) * inverse_inertia_[p];        // Eq. (7)
                     w_new = w_old + angular_acceleration * dt;                                      // Eq. (8)
                 }
                 break;

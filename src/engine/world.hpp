@@ -136,6 +136,7 @@ private:
     void move_walls();
 
     void rebuild_adjacency();
+    void compute_inverse_masses();
     void compute_clearances();
     bool contact_list_still_valid(real max_move, real max_wall_move) const;
     void check_time_step_after_rebuild();
@@ -162,6 +163,8 @@ private:
     // 2k for particle pair k with p as i, 2k+1 with p as j; then wall pairs in wall_adjacency_.
     std::vector<Index> adjacency_start_, adjacency_;
     std::vector<Index> wall_adjacency_start_, wall_adjacency_;
+    std::vector<real> inverse_mass_, inverse_inertia_;  ///< 1/m, 1/I (prepare, checkpoint load)
+    std::vector<Index> wall_particles_;  ///< the particles with at least one wall pair, ascending
     /// This step's geometry of one wall-contact slot (compute_wall_contact_forces): recomputed every step,
     /// never part of the saved state.
     struct WallTouch {

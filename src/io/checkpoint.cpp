@@ -182,6 +182,7 @@ struct CheckpointAccess {
         // What follows from the state above: the per-particle adjacency of the contact lists and the
         // per-step scratch (all zero between steps).
         w.rebuild_adjacency();
+        w.compute_inverse_masses();
         w.break_mode_.assign(w.contacts.size(), 0);
         w.break_normal_force_.assign(w.contacts.size(), 0);
         w.break_shear_force_.assign(w.contacts.size(), 0);

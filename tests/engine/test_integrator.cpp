@@ -113,3 +113,40 @@ TEST(Integrator, HarmonicOscillatorMatchesExactDiscreteSolution3D) {
     const auto rest = run_oscillator<3>(v3(0, 0, 1), -1e-4, 0.0, 0.2, 10000);
     EXPECT_LE(rest.max_relative_error, 1e-12);
 }
+
+// Eq. (9): the orientation of a free particle spinning at a constant angular velocity w is the rotation by
+// w t about w's axis: in 2D theta = w t, in 3D the quaternion (cos(|w| t / 2), sin(|w| t / 2) w / |w|). Both
+// the small-angle series (|w| dt < 0.01 rad) and the sine and cosine branch, and the unit length of the
+// quaternion after 2 x 10^4 steps (the 2D angle is a sum of 2 x 10^4 rounded terms).
+TEST(Integrator, OrientationFollowsAConstantSpin) {
+    for (const real w_dt : {1e-4, 3e-3, 0.05}) {
+        const real dt = 1e-7, spin = w_dt / dt;
+        const long steps = 20000;
+        {
+            World<2> w = small_world<2>();
+            w.settings.auto_time_step = false, w.settings.time_step = dt;
+            w.settings.allow_unstable_time_step = true;  // a lone particle: no contact sets the step
+            add_ball<2>(w, v2(0, 0), 1e-3);
+            w.particles.angular_velocity[0] = spin;
+            w.prepare();
+            w.run(steps);
+            EXPECT_NEAR(w.particles.orientation[0], spin * dt * steps, 2e-11 * spin * dt * steps) << "w dt " << w_dt;
+        }
+        {
+            World<3> w = small_world<3>();
+            w.settings.auto_time_step = false, w.settings.time_step = dt;
+            w.settings.allow_unstable_time_step = true;
+            add_ball<3>(w, v3(0, 0, 0), 1e-3);
+            const Vec3 axis{{2.0 / 3, -1.0 / 3, 2.0 / 3}};
+            w.particles.angular_velocity[0] = spin * axis;
+            w.prepare();
+            w.run(steps);
+            const real half = 0.5 * spin * dt * steps;
+            const auto& q = w.particles.orientation[0];
+            // The turn, folded into one revolution of the quaternion (period 4 pi in the angle).
+            EXPECT_NEAR(q[0], std::cos(half), 1e-9) << "w dt " << w_dt;
+            for (int k = 0; k < 3; ++k) EXPECT_NEAR(q[k + 1], std::sin(half) * axis[k], 1e-9) << "w dt " << w_dt;
+            EXPECT_NEAR(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3], 1.0, 1e-14) << "w dt " << w_dt;
+        }
+    }
+}
