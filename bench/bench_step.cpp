@@ -3,6 +3,7 @@
 //   (a) a2d_2k   : 1,940 bonded discs in a 109 x 109 mm box (the size of the peers' A2k specimen)
 //   (b) a2d_96k  : 94,943 bonded discs in a 763 x 763 mm box (the size of the peers' A96k specimen)
 //   (c) b3d_50k  : 49,677 bonded spheres in a 90 x 90 x 90 mm box
+//   a2d_2m       : (b)'s packing in a 3.5 x 3.5 m box, about 2 million discs (cost linear in N?)
 //   a2d_96k_shuffled: (b) with the particles numbered in random order (the cost of no spatial ordering)
 //
 // Specimens: bench/packing.hpp ("drop and roll" deposition, deterministic and seeded), radii uniform in
@@ -131,6 +132,8 @@ Case g_cases[] = {
     {"a2d_2k", packing_spec(2, 0.109, 0.109, 20261), params_2d(), 2000},
     {"a2d_96k", packing_spec(2, 0.763, 0.763, 20262), params_2d(), 50},
     {"b3d_50k", packing_spec(3, 0.090, 0.090, 20263), params_3d(), 50},
+    // (b) at 21 x the area: ~2 million discs, for the cost per particle-step against N
+    {"a2d_2m", packing_spec(2, 3.50, 3.50, 20264), params_2d(), 10},
     // (b) again with the particles numbered at random: what a specimen without spatial ordering costs
     {"a2d_96k_shuffled", packing_spec(2, 0.763, 0.763, 20262), params_2d(), 50, true},
 };
