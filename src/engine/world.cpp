@@ -706,7 +706,7 @@ void World<D>::compute_contact_forces() {
     const auto& r = particles.radius;
     const long count = long(contacts.size());
     long breaks = 0;
-#pragma omp parallel for schedule(dynamic, 256) reduction(+ : breaks) if (count >= kMinParallelItems)
+#pragma omp parallel for schedule(static) reduction(+ : breaks) if (count >= kMinParallelItems)
     for (long kk = 0; kk < count; ++kk) {
         const std::size_t k = std::size_t(kk);
         const Index i = contacts.i[k], j = contacts.j[k];
@@ -945,7 +945,7 @@ void World<D>::gather_and_integrate() {
     const DampingForm form = settings.damping_form;
     const Vec<D> gravity = settings.gravity;
     const bool has_gravity = norm2(gravity) != 0;
-#pragma omp parallel for schedule(dynamic, 256) if (n >= kMinParallelItems)
+#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
     for (Index p = 0; p < n; ++p) {
         gather_forces_of(p);                                                 // sum the slots per particle
         if (has_gravity) particles.force[p] += particles.mass[p] * gravity;  // body force
