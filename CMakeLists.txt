@@ -14,6 +14,7 @@ option(ROCKDEM_BUILD_BENCH "Build the Google Benchmark programs in bench/" OFF)
 option(ROCKDEM_OPENMP "Use OpenMP threads in the time step" ON)
 option(ROCKDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ROCKDEM_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(ROCKDEM_NATIVE "Compile for this machine's CPU (-march=native); the binary may not run on another CPU" OFF)
 
 include(cmake/Warnings.cmake)
 
@@ -22,6 +23,11 @@ include(cmake/Warnings.cmake)
 # fallback branch and schedule the arithmetic freely. Neither flag changes any computed value.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   add_compile_options(-fno-math-errno -fno-trapping-math)
+  # With -ffp-contract=off (cmake/Warnings.cmake) the wider instructions compute the same bits: the
+  # benchmark's state hashes are identical to the portable build's (docs/performance.md).
+  if(ROCKDEM_NATIVE)
+    add_compile_options(-march=native)
+  endif()
 endif()
 
 if(ROCKDEM_SANITIZE)
