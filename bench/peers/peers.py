@@ -6,7 +6,7 @@ the peers") and ../shared/PEERS.md for the set-up each peer gets.
 
   peers.py specimens WORK ROCKDEM        build the shared specimens once (rockdem packs the cells)
   peers.py run WORK ROCKDEM [--quick] [--cases A2k,B49k] [--codes rockdem,lammps] [--runs N] [--runs-1m N]
-                             [--steps-scale X] [--threads 1,2] [--omp-wait-policy passive|active|default]
+                             [--steps-scale X] [--threads 1,2] [--omp-wait-policy auto|passive|active|default]
   peers.py table WORK                    print the table again from WORK/results.json
 
 Everything is in SI units except the ESyS-Particle input (mm-kg-s, 1 mm thick discs in 2D, as in
@@ -60,10 +60,12 @@ ALL_CODES_NOTE = {
     "rockdem": "bonded: Eq. 13-14 bonds (kn=ks, break by force) + friction + damping 0.1 + 2 moving planes",
 }
 
-# OpenMP codes (rockdem, YADE): threads that wait at a barrier sleep instead of spinning. On a machine
-# shared with other work (load above the core count) spinning threads steal the core from the one being
-# waited for: rockdem's 2-thread A2k ran 20x slower with the default (spin) policy there.
-OMP_ENV = {"OMP_WAIT_POLICY": "passive"}
+# OpenMP codes (rockdem, YADE): on a machine shared with other work (load above the core count) threads
+# waiting at a barrier must sleep ("passive"): spinning ones steal the core from the thread being waited
+# for (rockdem's 2-thread A2k ran 20x slower with spinning there). On an idle machine sleeping costs a
+# futex wake-up per parallel region, so the default spin policy is faster. --omp-wait-policy auto (the
+# default) picks passive only when the 1-minute load average at the start is at least the core count.
+OMP_ENV = {}
 ENV_MPI = {"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
            "OMPI_MCA_rmaps_base_oversubscribe": "1", "OMPI_MCA_btl_vader_single_copy_mechanism": "none"}
 
@@ -656,17 +658,21 @@ def main():
     ap.add_argument("--codes", help="comma-separated subset of " + ",".join(CODES))
     ap.add_argument("--runs", type=int, default=3, help="runs per configuration (median taken; default 3)")
     ap.add_argument("--runs-1m", type=int, default=3, help="at most this many runs of the 1M-sphere case")
-    ap.add_argument("--omp-wait-policy", default="passive", choices=["passive", "active", "default"],
-                    help="OMP_WAIT_POLICY for rockdem and YADE (default passive; 'default': leave it unset)")
+    ap.add_argument("--omp-wait-policy", default="auto", choices=["auto", "passive", "active", "default"],
+                    help="OMP_WAIT_POLICY for rockdem and YADE (default auto: passive when the machine is loaded, "
+                         "else unset; 'default': leave it unset)")
     ap.add_argument("--threads", default="1,2", help="thread/rank counts to run (default 1,2)")
     ap.add_argument("--steps-scale", type=float, default=1.0,
                     help="multiply every case's steps (default 1: A2k 10000, A96k 500, B49k 500, M1 1000)")
     args = ap.parse_args()
     work = args.work.resolve()
-    if args.omp_wait_policy != "default":
-        OMP_ENV["OMP_WAIT_POLICY"] = args.omp_wait_policy
-    else:
-        OMP_ENV.clear()
+    policy = args.omp_wait_policy
+    if policy == "auto":
+        policy = "passive" if os.getloadavg()[0] >= (os.cpu_count() or 1) else "default"
+        print(f"== --omp-wait-policy auto: load {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores -> {policy}")
+    OMP_ENV.clear()
+    if policy != "default":
+        OMP_ENV["OMP_WAIT_POLICY"] = policy
     if args.rockdem:
         args.rockdem = str(Path(args.rockdem).resolve())
     if args.command == "specimens":

@@ -9,6 +9,8 @@
 #   bench/peers/run_peers.sh --runs 5 --runs-1m 1    # runs per configuration (the 1M-sphere case apart)
 #   bench/peers/run_peers.sh --steps-scale 0.1       # every case's steps x 0.1 (a loaded machine)
 #   bench/peers/run_peers.sh --threads 1             # thread/rank counts (default 1,2)
+#   bench/peers/run_peers.sh --omp-wait-policy passive  # OpenMP waiting for rockdem and YADE (default auto:
+#                                                    # passive only when the machine is loaded)
 # Work folder (specimens, inputs, runs, results.json, peers_table.md): build-peers/work
 # (ROCKDEM_PEERS_WORK=DIR to change it; ROCKDEM_BIN=FILE to use a rockdem already built). The specimens are built once and reused.
 set -euo pipefail
