@@ -297,7 +297,7 @@ std::size_t held(const ParticleStore<D>& p) {
 template <int D>
 std::size_t held(const ContactList<D>& c) {
     return held(c.i) + held(c.j) + held(c.pair) + held(c.state) + held(c.bond_length) + held(c.shear_displacement) +
-           held(c.normal_force) + held(c.force) + held(c.torque_i) + held(c.torque_j);
+           held(c.normal_force) + held(c.load);
 }
 
 template <int D>
@@ -357,7 +357,7 @@ void print_checksum(int c) {
     std::uint64_t h = 0xcbf29ce484222325ULL;
     hash_bytes(h, w->particles.position), hash_bytes(h, w->particles.velocity);
     hash_bytes(h, w->particles.angular_velocity), hash_bytes(h, w->contacts.shear_displacement);
-    hash_bytes(h, w->contacts.force);
+    hash_bytes(h, w->contacts.load);
     std::printf("%-8s %ld steps: state hash %016llx, elastic energy %.17g, intact bonds %ld\n", g_cases[c].name,
                 w->step_count(), static_cast<unsigned long long>(h), w->elastic_energy(), w->intact_bond_count());
 }

@@ -741,9 +741,7 @@ void World<D>::compute_contact_forces() {
                                                               new_state, real(contacts.bond_strength_factor[k]));
         contacts.state[k] = new_state;
         contacts.normal_force[k] = res.normal_force;
-        contacts.force[k] = res.force_on_i;
-        contacts.torque_i[k] = cross(arm_i, res.force_on_i);
-        contacts.torque_j[k] = cross(arm_j, -res.force_on_i);
+        contacts.load[k] = {res.force_on_i, cross(arm_i, res.force_on_i), cross(arm_j, -res.force_on_i)};
         if (res.broke != BreakMode::None) {
             break_mode_[k] = std::uint8_t(res.broke);
             break_normal_force_[k] = res.normal_force_at_break;
@@ -876,9 +874,7 @@ void World<D>::compute_wall_contacts_of_particle(Index i) {
                                                               wall_contacts.shear_displacement[k], new_state);
         wall_contacts.state[k] = new_state;
         wall_contacts.normal_force[k] = res.normal_force;
-        wall_contacts.force[k] = res.force_on_i;
-        wall_contacts.torque_i[k] = cross(arm_i, res.force_on_i);
-        wall_contacts.torque_j[k] = cross(point - wall.centre, -res.force_on_i);
+        wall_contacts.load[k] = {res.force_on_i, cross(arm_i, res.force_on_i), cross(point - wall.centre, -res.force_on_i)};
     }
 }
 
@@ -905,21 +901,19 @@ template <int D>
 inline void World<D>::gather_forces_of(Index p) {
     Vec<D> f{};
     Spin<D> t{};
-    const Vec<D>* force = contacts.force.data();
-    const Spin<D>* torque_i = contacts.torque_i.data();
-    const Spin<D>* torque_j = contacts.torque_j.data();
+    const auto* load = contacts.load.data();
     // Branch-free (which side of a pair p is on alternates unpredictably): f + (-1) F is bit for bit f - F.
     for (Index s = adjacency_start_[p]; s < adjacency_start_[p + 1]; ++s) {
         const Index e = adjacency_[s];
         const std::size_t k = std::size_t(e >> 1);
         const bool as_j = e & 1;
-        f += (as_j ? -1.0 : 1.0) * force[k];
-        t += (as_j ? torque_j : torque_i)[k];
+        f += (as_j ? -1.0 : 1.0) * load[k].force;
+        t += as_j ? load[k].torque_j : load[k].torque_i;
     }
     for (Index s = wall_adjacency_start_[p]; s < wall_adjacency_start_[p + 1]; ++s) {
         const std::size_t k = std::size_t(wall_adjacency_[s]);
-        f += wall_contacts.force[k];
-        t += wall_contacts.torque_i[k];
+        f += wall_contacts.load[k].force;
+        t += wall_contacts.load[k].torque_i;
     }
     particles.force[p] = f;
     particles.torque[p] = t;
@@ -930,8 +924,8 @@ void World<D>::gather_forces_per_wall() {
     for (auto& w : walls) w.force = Vec<D>{}, w.moment = Spin<D>{};
     for (std::size_t k = 0; k < wall_contacts.size(); ++k) {
         auto& w = walls[primitives[wall_contacts.j[k]].wall];
-        w.force -= wall_contacts.force[k];
-        w.moment += wall_contacts.torque_j[k];
+        w.force -= wall_contacts.load[k].force;
+        w.moment += wall_contacts.load[k].torque_j;
     }
     for (auto& w : walls) w.work -= (dot(w.force, w.velocity) + dot(w.moment, w.angular_velocity)) * dt_;
 }

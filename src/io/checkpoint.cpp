@@ -40,8 +40,7 @@ template <int D>
 void write_list(CheckpointWriter& o, const ContactList<D>& c) {
     o.value<std::uint64_t>(c.size());
     o.array(c.i), o.array(c.j), o.array(c.pair), o.array(c.state), o.array(c.bond_length), o.array(c.bond_strength_factor);
-    o.array(c.shear_displacement), o.array(c.normal_force), o.array(c.force), o.array(c.torque_i);
-    o.array(c.torque_j);
+    o.array(c.shear_displacement), o.array(c.normal_force), o.array(c.load);
 }
 
 /// A contact list; `j_limit`: the number of particles (particle pairs) or of primitives (wall pairs).
@@ -52,7 +51,7 @@ ContactList<D> read_list(CheckpointReader& in, const char* what, Index particles
     in.array(c.i, what, n), in.array(c.j, what, n), in.array(c.pair, what, n), in.array(c.state, what, n);
     in.array(c.bond_length, what, n), in.array(c.bond_strength_factor, what, n);
     in.array(c.shear_displacement, what, n), in.array(c.normal_force, what, n);
-    in.array(c.force, what, n), in.array(c.torque_i, what, n), in.array(c.torque_j, what, n);
+    in.array(c.load, what, n);
     for (std::size_t k = 0; k < c.size(); ++k)
         if (c.i[k] < 0 || c.i[k] >= particles || c.j[k] < 0 || c.j[k] >= j_limit || c.pair[k] < 0 || c.pair[k] >= pair_limit)
             in.fail(fmt::format("{}: entry {} refers to a particle, partner or material pair that does not exist", what, k));

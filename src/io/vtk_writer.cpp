@@ -234,7 +234,7 @@ void write_bonds_vtu(const std::string& path, const World<D>& world) {
     for (std::size_t k = 0; k < c.size(); ++k) {
         Index a = c.i[k], b = c.j[k];
         if (a > b) std::swap(a, b);
-        Line l{a, b, 1, c.normal_force[k], norm(c.force[k]), -1.0};
+        Line l{a, b, 1, c.normal_force[k], norm(c.load[k].force), -1.0};
         if (!c.bonded(k)) {
             auto it = std::lower_bound(broken.begin(), broken.end(), l);
             if (it == broken.end() || it->i != a || it->j != b) continue;  // never bonded

@@ -31,9 +31,15 @@ struct ContactList {
     std::vector<float> bond_strength_factor;
     std::vector<Vec<D>> shear_displacement;///< u_t, accumulated incrementally in the contact plane [m]
     std::vector<real> normal_force;        ///< F_n, positive in tension [N] (2D: N/m), Eq. (12)
-    std::vector<Vec<D>> force;             ///< F = n F_n + F_T acting on i (j receives -F) [N] (2D: N/m)
-    std::vector<Spin<D>> torque_i;         ///< (c - x_i) x F [N m]
-    std::vector<Spin<D>> torque_j;         ///< (c - x_j) x (-F); for a wall, about the wall's reference point
+    /// What a slot gives its two particles this step, in one record: the per-particle gather reads the
+    /// force and one torque together, from one place (one cache line instead of two; the slots a particle
+    /// meets as j lie far apart in the list).
+    struct Load {
+        Vec<D> force{};      ///< F = n F_n + F_T acting on i (j receives -F) [N] (2D: N/m)
+        Spin<D> torque_i{};  ///< (c - x_i) x F [N m]
+        Spin<D> torque_j{};  ///< (c - x_j) x (-F); for a wall, about the wall's reference point
+    };
+    std::vector<Load> load;
 
     std::size_t size() const { return i.size(); }
     bool bonded(std::size_t k) const { return state[k] & kBonded; }
@@ -42,8 +48,7 @@ struct ContactList {
     void clear() { resize(0); }
     void resize(std::size_t n) {
         i.resize(n), j.resize(n), pair.resize(n), state.resize(n), bond_length.resize(n), bond_strength_factor.resize(n, 1.0f);
-        shear_displacement.resize(n), normal_force.resize(n), force.resize(n), torque_i.resize(n);
-        torque_j.resize(n);
+        shear_displacement.resize(n), normal_force.resize(n), load.resize(n);
     }
     /// Slot k carries nothing this step (apart and unbonded, or yielded): no force, no torque, and
     /// its tangential spring and touching/fresh bits are cleared (the bond bit is kept as it is).
@@ -51,24 +56,20 @@ struct ContactList {
         state[k] = std::uint8_t(state[k] & ~(kTouching | kFresh));
         shear_displacement[k] = Vec<D>{};
         normal_force[k] = 0;
-        force[k] = Vec<D>{};
-        torque_i[k] = Spin<D>{};
-        torque_j[k] = Spin<D>{};
+        load[k] = Load{};
     }
     /// Append a fresh slot with no history.
     void push_back(Index a, Index b, std::int32_t pair_index) {
         i.push_back(a), j.push_back(b), pair.push_back(pair_index), state.push_back(0), bond_length.push_back(0);
         bond_strength_factor.push_back(1.0f);
-        shear_displacement.push_back({}), normal_force.push_back(0), force.push_back({});
-        torque_i.push_back({}), torque_j.push_back({});
+        shear_displacement.push_back({}), normal_force.push_back(0), load.push_back({});
     }
     /// Append slot k of another list, with all its history.
     void push_back_copy(const ContactList& o, std::size_t k) {
         i.push_back(o.i[k]), j.push_back(o.j[k]), pair.push_back(o.pair[k]), state.push_back(o.state[k]);
         bond_length.push_back(o.bond_length[k]), bond_strength_factor.push_back(o.bond_strength_factor[k]);
         shear_displacement.push_back(o.shear_displacement[k]);
-        normal_force.push_back(o.normal_force[k]), force.push_back(o.force[k]);
-        torque_i.push_back(o.torque_i[k]), torque_j.push_back(o.torque_j[k]);
+        normal_force.push_back(o.normal_force[k]), load.push_back(o.load[k]);
     }
 };
 

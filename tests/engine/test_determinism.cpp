@@ -67,7 +67,7 @@ TEST(Determinism, OneAndTwoThreadsGiveIdenticalBits) {
     EXPECT_TRUE(same_bits(one.world.particles.position, two.world.particles.position));
     EXPECT_TRUE(same_bits(one.world.particles.velocity, two.world.particles.velocity));
     EXPECT_TRUE(same_bits(one.world.particles.angular_velocity, two.world.particles.angular_velocity));
-    EXPECT_TRUE(same_bits(one.world.contacts.force, two.world.contacts.force));
+    EXPECT_TRUE(same_bits(one.world.contacts.load, two.world.contacts.load));
     EXPECT_TRUE(same_bits(one.world.contacts.shear_displacement, two.world.contacts.shear_displacement));
     EXPECT_EQ(std::memcmp(&one.world.walls[0].force, &two.world.walls[0].force, sizeof(Vec2)), 0);
     const real e1 = one.world.kinetic_energy(), e2 = two.world.kinetic_energy();

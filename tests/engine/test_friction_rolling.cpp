@@ -78,7 +78,7 @@ struct Floor {
     /// Tangential force of the wall on the ball, along t [N] (2D: N/m).
     double friction_force() const {
         double f = 0;
-        for (std::size_t k = 0; k < w.wall_contacts.size(); ++k) f += dot(w.wall_contacts.force[k], t);
+        for (std::size_t k = 0; k < w.wall_contacts.size(); ++k) f += dot(w.wall_contacts.load[k].force, t);
         return f;
     }
 };

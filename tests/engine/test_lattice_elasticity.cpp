@@ -89,7 +89,7 @@ Tensor<D> mean_particle_stress(const World<D>& w, const std::vector<Vec<D>>& x, 
         const real dist = norm(d);
         const real overlap = w.particles.radius[i] + w.particles.radius[j] - dist;
         const Vec<D> point = x[i] + (w.particles.radius[i] - 0.5 * overlap) * (d / dist);  // as the engine
-        const Vec<D> f = w.contacts.force[k];  // on i
+        const Vec<D> f = w.contacts.load[k].force;  // on i
         for (int r = 0; r < D; ++r)
             for (int q = 0; q < D; ++q) {
                 if (selected[i]) s[r][q] += f[r] * (point - x[i])[q];
@@ -217,7 +217,7 @@ void relaxed_patch(real kt) {
     // static: no kinetic energy left, no resultant force on any particle
     real max_force = 0, max_bond = 0;
     for (Index p = 0; p < w.particles.size(); ++p) max_force = std::max(max_force, norm(w.particles.force[p]));
-    for (std::size_t k = 0; k < w.contacts.size(); ++k) max_bond = std::max(max_bond, norm(w.contacts.force[k]));
+    for (std::size_t k = 0; k < w.contacts.size(); ++k) max_bond = std::max(max_bond, norm(w.contacts.load[k].force));
     EXPECT_LT(max_force, 1e-6 * max_bond);
     EXPECT_LT(w.kinetic_energy(), 1e-10 * w.elastic_energy());
 

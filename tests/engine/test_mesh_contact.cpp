@@ -65,7 +65,7 @@ World<3> mesh_world(real friction = 0) {
 std::vector<std::size_t> loaded_slots(const World<3>& w) {
     std::vector<std::size_t> s;
     for (std::size_t k = 0; k < w.wall_contacts.size(); ++k)
-        if (norm(w.wall_contacts.force[k]) > 0) s.push_back(k);
+        if (norm(w.wall_contacts.load[k].force) > 0) s.push_back(k);
     return s;
 }
 
@@ -395,12 +395,12 @@ TEST(MeshContact, OneAndTwoThreadsGiveIdenticalBits) {
     EXPECT_TRUE(same_bits(one.particles.position, two.particles.position));
     EXPECT_TRUE(same_bits(one.particles.velocity, two.particles.velocity));
     EXPECT_TRUE(same_bits(one.particles.angular_velocity, two.particles.angular_velocity));
-    EXPECT_TRUE(same_bits(one.wall_contacts.force, two.wall_contacts.force));
+    EXPECT_TRUE(same_bits(one.wall_contacts.load, two.wall_contacts.load));
     EXPECT_TRUE(same_bits(one.wall_contacts.shear_displacement, two.wall_contacts.shear_displacement));
     EXPECT_TRUE(same_bits(one.wall_contacts.state, two.wall_contacts.state));
     EXPECT_EQ(std::memcmp(&one.walls[0].force, &two.walls[0].force, sizeof(Vec3)), 0);
     long loaded = 0;
-    for (std::size_t k = 0; k < one.wall_contacts.size(); ++k) loaded += norm(one.wall_contacts.force[k]) > 0 ? 1 : 0;
+    for (std::size_t k = 0; k < one.wall_contacts.size(); ++k) loaded += norm(one.wall_contacts.load[k].force) > 0 ? 1 : 0;
     EXPECT_GE(loaded, 72) << "the sliding spheres must be on the mesh at the end";
     EXPECT_GE(run1.inherited, 5) << "the test must exercise the spring handover";
     EXPECT_EQ(run1.inherited, run2.inherited);

@@ -156,10 +156,10 @@ void expect_identical(const World<D>& a, const World<D>& b) {
     EXPECT_TRUE(same_bits(a.contacts.i, b.contacts.i));
     EXPECT_TRUE(same_bits(a.contacts.j, b.contacts.j));
     EXPECT_TRUE(same_bits(a.contacts.state, b.contacts.state));
-    EXPECT_TRUE(same_bits(a.contacts.force, b.contacts.force));
+    EXPECT_TRUE(same_bits(a.contacts.load, b.contacts.load));
     EXPECT_TRUE(same_bits(a.contacts.shear_displacement, b.contacts.shear_displacement));
     ASSERT_EQ(a.wall_contacts.size(), b.wall_contacts.size());
-    EXPECT_TRUE(same_bits(a.wall_contacts.force, b.wall_contacts.force));
+    EXPECT_TRUE(same_bits(a.wall_contacts.load, b.wall_contacts.load));
     EXPECT_TRUE(same_bits(a.wall_contacts.shear_displacement, b.wall_contacts.shear_displacement));
     ASSERT_EQ(a.walls.size(), b.walls.size());
     for (std::size_t k = 0; k < a.walls.size(); ++k) {

@@ -76,7 +76,7 @@ World<2> sample_2d() {
     w.particles.angular_velocity[3] = 5.0;
     w.particles.position[3] = w.particles.position[3] + v2(0.001, 0.0);
     w.contacts.normal_force[0] = 123.0;  // bond 0-1
-    w.contacts.force[0] = v2(3.0, 4.0);
+    w.contacts.load[0].force = v2(3.0, 4.0);
     w.add_plane("floor", v2(0.0, -0.05), v2(0.0, 1.0), 0);
     w.add_polyline("tool", {v2(-0.06, 0.0), v2(-0.04, 0.0), v2(-0.04, 0.03), v2(-0.06, 0.03)}, true, 0);
     return w;

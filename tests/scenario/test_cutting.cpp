@@ -271,7 +271,7 @@ TEST(Cutting3d, ShortWedgeCutTouchesTheRockWithFinitePositiveForces) {
     for (std::size_t k = 0; k < w.wall_contacts.size(); ++k) {
         const auto& wall = w.walls[w.primitives[w.wall_contacts.j[k]].wall];
         if (wall.name.rfind("side_wall", 0) != 0) continue;
-        const Vec3 f = w.wall_contacts.force[k];
+        const Vec3 f = w.wall_contacts.load[k].force;
         if (norm(f) == 0) continue;
         ++side_contacts;
         EXPECT_LT(std::hypot(f[0], f[2]), 1e-12 * std::abs(f[1]) + 1e-300);
