@@ -81,47 +81,34 @@ def loadavg():
 # ---------------------------------------------------------------------------------------------------
 # Specimens
 # ---------------------------------------------------------------------------------------------------
+def cell_toml(dim, stiffness, edge, solid_fraction):
+    """rockdem's scenario that packs one cell: radii 1-1.5 mm, seed 6, bonded at gaps <= 1e-5 m."""
+    return f"""[simulation]
+dimension = {dim}
+steps = 0
+time_step = 1e-7
+[[materials]]
+name = "rock"
+density = 2500.0
+[[interactions]]
+materials = ["rock", "rock"]
+normal_stiffness = {stiffness}
+[specimen]
+material = "rock"
+size = [{", ".join([edge] * dim)}]
+radius_min = 0.001
+radius_max = 0.0015
+solid_fraction = {solid_fraction}
+seed = 6
+gap_tolerance = 1e-5
+"""
+
+
 CELL_TOML = {
     # 2D: ~2,000 discs, radii 1-1.5 mm, in 109 x 109 mm (solid fraction 0.83, as PEERS.md's A2k).
-    "cell2d": """[simulation]
-dimension = 2
-steps = 0
-time_step = 1e-7
-[[materials]]
-name = "rock"
-density = 2500.0
-[[interactions]]
-materials = ["rock", "rock"]
-normal_stiffness = 2e10
-[specimen]
-material = "rock"
-size = [0.109, 0.109]
-radius_min = 0.001
-radius_max = 0.0015
-solid_fraction = 0.83
-seed = 6
-gap_tolerance = 1e-5
-""",
+    "cell2d": cell_toml(2, "2e10", "0.109", "0.83"),
     # 3D: a 43.65 mm cube of ~6,100 spheres (solid fraction 0.62), tiled 2x2x2 for ~49k spheres.
-    "cell3d": """[simulation]
-dimension = 3
-steps = 0
-time_step = 1e-7
-[[materials]]
-name = "rock"
-density = 2500.0
-[[interactions]]
-materials = ["rock", "rock"]
-normal_stiffness = 5e7
-[specimen]
-material = "rock"
-size = [0.04365, 0.04365, 0.04365]
-radius_min = 0.001
-radius_max = 0.0015
-solid_fraction = 0.62
-seed = 6
-gap_tolerance = 1e-5
-""",
+    "cell3d": cell_toml(3, "5e7", "0.04365", "0.62"),
 }
 
 

@@ -282,8 +282,7 @@ void World<D>::prepare() {
             ClosestPoint<D> cp;
             if (!closest_point_on_primitive(q, particles.position[p], cp)) continue;
             const auto& pr = primitives[q];
-            const real distance = pr.kind == PrimitiveKind::Plane ? dot(particles.position[p] - pr.vertex[0], pr.normal)
-                                                                  : norm(cp.point - particles.position[p]);
+            const real distance = primitive_distance(q, particles.position[p], cp);
             if (distance <= 0.0 || (pr.kind == PrimitiveKind::Plane && distance < 0.5 * particles.radius[p]))
                 throw InputError("", "walls." + walls[pr.wall].name,
                                  fmt::format("particle {} starts inside the wall (centre {:.4g} m from it, radius "
@@ -497,10 +496,7 @@ void World<D>::update_neighbour_list(bool force_rebuild) {
                     primitives[q].kind != PrimitiveKind::Segment)
                     continue;
                 const auto& pr = primitives[q];
-                const real distance = pr.kind == PrimitiveKind::Plane
-                                          ? dot(particles.position[p] - pr.vertex[0], pr.normal)
-                                          : norm(cp.point - particles.position[p]);
-                if (distance >= particles.radius[p] + skin_) continue;
+                if (primitive_distance(q, particles.position[p], cp) >= particles.radius[p] + skin_) continue;
                 while (b < old.size() && (old.i[b] < p || (old.i[b] == p && old.j[b] < q))) ++b;
                 if (b < old.size() && old.i[b] == p && old.j[b] == q)
                     wall_scratch_.push_back_copy(old, b);
@@ -593,19 +589,9 @@ void World<D>::compute_clearances() {
                 ++s;  // in the list (its slots are sorted by primitive)
                 continue;
             }
-            const auto& pr = primitives[q];
-            real distance = 0;
-            switch (pr.kind) {
-                case PrimitiveKind::Plane: distance = dot(x - pr.vertex[0], pr.normal); break;
-                case PrimitiveKind::Segment:
-                    distance = norm(closest_point_on_segment<D>(x, pr.vertex[0], pr.vertex[1]).point - x);
-                    break;
-                case PrimitiveKind::Triangle:
-                    if constexpr (D == 3)
-                        distance = norm(closest_point_on_triangle(x, pr.vertex[0], pr.vertex[1], pr.vertex[2]).point - x);
-                    break;
-            }
-            wall_gap = std::min(wall_gap, distance - r);
+            ClosestPoint<D> cp;
+            closest_point_on_primitive(q, x, cp);  // the geometry is what bounds the gap, whoever owns the spot
+            wall_gap = std::min(wall_gap, primitive_distance(q, x, cp) - r);
         }
         wall_clearance_[p] = std::max(skin_, wall_gap);
     }
@@ -663,6 +649,12 @@ void World<D>::check_time_step_after_rebuild() {
             notices.push_back(fmt::format("warning: step {}: {} {:.4g} s for the new contacts (dt = {:.4g} s)", step_,
                                           kTag, estimate, dt_));
     }
+}
+
+template <int D>
+real World<D>::primitive_distance(Index q, const Vec<D>& x, const ClosestPoint<D>& cp) const {
+    const auto& pr = primitives[q];
+    return pr.kind == PrimitiveKind::Plane ? dot(x - pr.vertex[0], pr.normal) : norm(cp.point - x);
 }
 
 template <int D>

@@ -30,15 +30,20 @@ std::array<long, D> CellGrid<D>::cell_of(const Vec<D>& x) const {
 }
 
 template <int D>
+std::uint64_t CellGrid<D>::cell_key(const std::array<long, D>& q) {
+    std::uint64_t key = 0;
+    for (int k = D - 1; k >= 0; --k) key = (key << kCoordBits) | std::uint64_t(q[k]);
+    return key;
+}
+
+template <int D>
 long CellGrid<D>::bucket_of(const std::array<long, D>& q) const {
     if (!hashed_) {
         long id = 0;
         for (int k = D - 1; k >= 0; --k) id = id * dims_[k] + q[k];
         return id;
     }
-    std::uint64_t key = 0;
-    for (int k = D - 1; k >= 0; --k) key = (key << kCoordBits) | std::uint64_t(q[k]);
-    return long((key * 0x9E3779B97F4A7C15ULL) >> (64 - hash_bits_));
+    return long((cell_key(q) * 0x9E3779B97F4A7C15ULL) >> (64 - hash_bits_));
 }
 
 template <int D>
@@ -79,26 +84,14 @@ void CellGrid<D>::find_pairs(const std::vector<Vec<D>>& position, const std::vec
     } else {
         for (int k = 0; k < D; ++k) bucket_count *= dims_[k];
     }
-    lo_ = lo, cell_ = cell, inv_cell_ = inv_cell, max_radius_ = max_radius;
-    auto coord = [&](const Vec<D>& x, int k) {
-        return std::min(dims_[k] - 1, long((x[k] - lo[k]) * inv_cell));
-    };
-    auto bucket = [&](const std::array<long, D>& q) -> long { return bucket_of(q); };
-
-    auto cell_key = [](const std::array<long, D>& q) {
-        std::uint64_t key = 0;
-        for (int k = D - 1; k >= 0; --k) key = (key << kCoordBits) | std::uint64_t(q[k]);
-        return key;
-    };
+    lo_ = lo, cell_ = cell, inv_cell_ = inv_cell, max_radius_ = max_radius;  // for cell_of and clearance()
 
     // Counting sort of the particles by bucket (ascending particle number inside a bucket), into contiguous
     // copies of what the search reads: particle number, cell key, position, radius.
     particle_cell_.resize(std::size_t(n));
     cell_start_.assign(std::size_t(bucket_count) + 1, 0);
     for (Index p = 0; p < n; ++p) {
-        std::array<long, D> q{};
-        for (int k = 0; k < D; ++k) q[k] = coord(position[std::size_t(p)], k);
-        const long id = bucket(q);
+        const long id = bucket_of(cell_of(position[std::size_t(p)]));
         particle_cell_[std::size_t(p)] = Index(id);
         ++cell_start_[std::size_t(id) + 1];
     }
@@ -108,9 +101,7 @@ void CellGrid<D>::find_pairs(const std::vector<Vec<D>>& position, const std::vec
     fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
     for (Index p = 0; p < n; ++p) {
         const std::size_t t = std::size_t(fill_[std::size_t(particle_cell_[std::size_t(p)])]++);
-        std::array<long, D> q{};
-        for (int k = 0; k < D; ++k) q[k] = coord(position[std::size_t(p)], k);
-        sorted_id_[t] = p, sorted_key_[t] = cell_key(q);
+        sorted_id_[t] = p, sorted_key_[t] = cell_key(cell_of(position[std::size_t(p)]));
         sorted_position_[t] = position[std::size_t(p)], sorted_radius_[t] = radius[std::size_t(p)];
     }
 
@@ -155,7 +146,7 @@ void CellGrid<D>::find_pairs(const std::vector<Vec<D>>& position, const std::vec
             std::array<long, D> base{};
             for (int k = 0; k < D; ++k) base[k] = long((key >> (kCoordBits * k)) & std::uint64_t(kMaxCoord));
             {  // own cell: the later particles of it
-                const long id = bucket(base);
+                const long id = bucket_of(base);
                 for (std::size_t t = s + 1; t < std::size_t(cell_start_[std::size_t(id) + 1]); ++t)
                     if (!hashed || sorted_key_[t] == key) test(s, t, xs, rs);
             }
@@ -167,7 +158,7 @@ void CellGrid<D>::find_pairs(const std::vector<Vec<D>>& position, const std::vec
                     inside = inside && q[k] >= 0 && q[k] < dims_[k];
                 }
                 if (!inside) continue;
-                const long id = bucket(q);
+                const long id = bucket_of(q);
                 const std::uint64_t want = cell_key(q);
                 for (std::size_t t = std::size_t(cell_start_[std::size_t(id)]); t < std::size_t(cell_start_[std::size_t(id) + 1]); ++t)
                     if (!hashed || sorted_key_[t] == want) test(s, t, xs, rs);

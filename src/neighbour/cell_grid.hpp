@@ -29,8 +29,9 @@ public:
     real clearance(const Vec<D>& x, real r, Index self, int rings, Skip skip) const;
 
 private:
-    std::array<long, D> cell_of(const Vec<D>& x) const;
-    long bucket_of(const std::array<long, D>& q) const;
+    std::array<long, D> cell_of(const Vec<D>& x) const;           ///< cell coordinates of a point
+    static std::uint64_t cell_key(const std::array<long, D>& q);   ///< the coordinates packed, kCoordBits each
+    long bucket_of(const std::array<long, D>& q) const;            ///< linear index (dense) or hash of the key
 
     std::vector<Index> cell_start_, particle_cell_, fill_, row_start_;
     std::vector<Index> sorted_id_;             ///< particle numbers in bucket order
