@@ -13,6 +13,7 @@ add_executable(rockdem_tests
   engine/test_damping.cpp             # P14, P15
   engine/test_determinism.cpp         # bitwise identical for any thread count
   engine/test_mesh_contact.cpp        # spheres on triangle meshes: shared edges and vertices
+  engine/test_renumbering.cpp         # space-filling-curve renumbering is a relabelling
   contact/test_bond_breakage.cpp      # P8, P9
   contact/test_contact_law.cpp
   neighbour/test_cell_grid.cpp        # P16

@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "engine/time_step.hpp"
+#include "neighbour/space_filling_curve.hpp"
 
 namespace rockdem {
 
@@ -102,6 +103,7 @@ Index World<D>::add_particle(const ParticleSpec<D>& spec) {
     p.prescribed_velocity.push_back(spec.velocity);
     p.force.push_back({});
     p.torque.push_back(zero<D>());
+    p.id.push_back(p.size() - 1);
     prepared_ = false;
     return p.size() - 1;
 }
@@ -422,10 +424,10 @@ void World<D>::update_neighbour_list(bool force_rebuild) {
                         stiffness = std::max({stiffness, interactions.get(a, b).normal_stiffness,
                                               interactions.get(a, b).shear_stiffness});
             throw RunError(fmt::format(
-                "step {} (t = {:.6g} s): particle {} has a non-finite position; the run went unstable. The time "
-                "step {:.4g} s is likely too large for the contact stiffness (critical estimate {:.4g} s; stiffest "
-                "contact k = {:.4g} {})",
-                step_, time_, bad, dt_, critical_time_step(), stiffness, D == 2 ? "Pa" : "N/m"));
+                "step {} (t = {:.6g} s): particle {} has a non-finite position (numbered in the input's order); the "
+                "run went unstable. The time step {:.4g} s is likely too large for the contact stiffness (critical "
+                "estimate {:.4g} s; stiffest contact k = {:.4g} {})",
+                step_, time_, bad < n ? particles.id[std::size_t(bad)] : bad, dt_, critical_time_step(), stiffness, D == 2 ? "Pa" : "N/m"));
         }
         real max_wall_move = 0;
         for (std::size_t q = 0; q < primitives.size(); ++q)
@@ -436,6 +438,9 @@ void World<D>::update_neighbour_list(bool force_rebuild) {
         if (contact_list_still_valid(max_move, max_wall_move)) return;             // fast particles, but alone
     }
     ++rebuilds_;
+    // Every renumber_interval steps, at a rebuild (which the particles' motion has made necessary anyway).
+    if (prepared_ && settings.renumber_interval > 0 && step_ - last_renumber_step_ >= settings.renumber_interval)
+        renumber_along_curve();
 
     // Particle pairs: the grid's candidates, merged with the old list so that each pair keeps its history;
     // intact bonds stay whatever their gap (a bond is topology).
@@ -628,6 +633,100 @@ void World<D>::rebuild_adjacency() {
     wall_particles_.clear();
     for (Index p = 0; p < n; ++p)
         if (wall_adjacency_start_[p + 1] > wall_adjacency_start_[p]) wall_particles_.push_back(p);
+}
+
+template <int D>
+bool World<D>::renumber_along_curve() {
+    last_renumber_step_ = step_;
+    const Index n = particles.size();
+    real r_max = 0;
+    for (real r : particles.radius) r_max = std::max(r_max, r);
+    // Cells of a particle diameter, as in the specimen generator: a contact's two ends are in one cell or
+    // in neighbouring ones.
+    const std::vector<Index> order = space_filling_curve_order<D>(particles.position, 2 * r_max);
+    bool unchanged = true;
+    for (Index k = 0; k < n && unchanged; ++k) unchanged = order[std::size_t(k)] == k;
+    if (unchanged) return false;
+    reorder_particles(order);
+    return true;
+}
+
+template <int D>
+void World<D>::reorder_particles(const std::vector<Index>& order) {
+    const Index n = particles.size();
+    if (Index(order.size()) != n) throw InputError("", "reorder_particles", "the order must list every particle once");
+    auto& new_of_old = new_index_of_old_;
+    new_of_old.assign(std::size_t(n), -1);
+    for (Index k = 0; k < n; ++k) {
+        const Index old = order[std::size_t(k)];
+        if (old < 0 || old >= n || new_of_old[std::size_t(old)] >= 0)
+            throw InputError("", "reorder_particles", "the order must list every particle once");
+        new_of_old[std::size_t(old)] = k;
+    }
+
+    // The particles and what the World keeps per particle (the ones not yet sized stay empty).
+    particles.reorder(order);
+    for (std::vector<real>* a : {&inverse_mass_, &inverse_inertia_, &kinetic_energy_h_, &clearance_, &wall_clearance_})
+        if (a->size() == std::size_t(n)) ParticleStore<D>::reorder_array(*a, order);
+    if (position_at_build_.size() == std::size_t(n)) ParticleStore<D>::reorder_array(position_at_build_, order);
+
+    // Particle pairs: new indices, i < j again, sorted by (i, j) again. A pair whose ends swap sees its
+    // normal and its relative motion reversed: its tangential spring and its force change sign, and its
+    // two torques trade places. F_n, d0 and the strengths are symmetric.
+    {
+        const std::size_t m = contacts.size();
+        std::vector<std::size_t> slot(m);
+        std::vector<std::pair<Index, Index>> key(m);
+        for (std::size_t k = 0; k < m; ++k) {
+            const Index a = new_of_old[std::size_t(contacts.i[k])], b = new_of_old[std::size_t(contacts.j[k])];
+            key[k] = {std::min(a, b), std::max(a, b)};
+            slot[k] = k;
+        }
+        std::sort(slot.begin(), slot.end(), [&](std::size_t x, std::size_t y) { return key[x] < key[y]; });
+        scratch_.clear();
+        for (std::size_t k : slot) {
+            const bool swapped = new_of_old[std::size_t(contacts.i[k])] > new_of_old[std::size_t(contacts.j[k])];
+            scratch_.push_back_copy(contacts, k);
+            scratch_.i.back() = key[k].first, scratch_.j.back() = key[k].second;
+            if (swapped) {
+                scratch_.shear_displacement.back() = -1.0 * scratch_.shear_displacement.back();
+                auto& load = scratch_.load.back();
+                load = {-1.0 * load.force, load.torque_j, load.torque_i};
+            }
+        }
+        std::swap(contacts, scratch_);
+    }
+    // Wall pairs: the particle's new index, sorted by (particle, primitive) again; nothing changes side.
+    {
+        const std::size_t m = wall_contacts.size();
+        std::vector<std::size_t> slot(m);
+        for (std::size_t k = 0; k < m; ++k) slot[k] = k;
+        auto key = [&](std::size_t k) { return std::pair{new_of_old[std::size_t(wall_contacts.i[k])], wall_contacts.j[k]}; };
+        std::sort(slot.begin(), slot.end(), [&](std::size_t x, std::size_t y) { return key(x) < key(y); });
+        wall_scratch_.clear();
+        for (std::size_t k : slot) {
+            wall_scratch_.push_back_copy(wall_contacts, k);
+            wall_scratch_.i.back() = new_of_old[std::size_t(wall_contacts.i[k])];
+        }
+        std::swap(wall_contacts, wall_scratch_);
+    }
+    for (auto& e : broken_bonds) {
+        const Index a = new_of_old[std::size_t(e.i)], b = new_of_old[std::size_t(e.j)];
+        e.i = std::min(a, b), e.j = std::max(a, b);
+    }
+    // Per-slot scratch of the step: all zero between steps (collect_breakage_events clears what it reads).
+    break_mode_.assign(contacts.size(), 0);
+    break_normal_force_.assign(contacts.size(), 0);
+    break_shear_force_.assign(contacts.size(), 0);
+    if (adjacency_start_.size() == std::size_t(n) + 1) rebuild_adjacency();
+    ++renumber_count_;
+}
+
+template <int D>
+std::vector<Index> World<D>::index_of_id() const {
+    std::vector<Index> index(particles.id.size());
+    for (Index k = 0; k < particles.size(); ++k) index[std::size_t(particles.id[std::size_t(k)])] = k;
+    return index;
 }
 
 template <int D>

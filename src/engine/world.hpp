@@ -29,6 +29,11 @@ struct WorldSettings {
     bool allow_unstable_time_step = false;  ///< accept a fixed dt above the estimate (with a warning)
     DampingForm damping_form = DampingForm::NonViscous;
     real neighbour_skin = 0;       ///< Verlet skin [m]; 0: 0.1 x the smallest radius
+    /// Renumber the particles along the space-filling curve at the first neighbour-list rebuild at least this
+    /// many steps after the last renumbering (0: never). The World's numbering then changes during a run:
+    /// whoever holds particle indices remaps them with renumbering() (the run loop does it for the
+    /// experiments); particles.id keeps the input's numbers.
+    long renumber_interval = 0;
 };
 
 /// A particle to add; its mass and inertia follow from the material's density (and the 2D thickness).
@@ -43,7 +48,7 @@ struct ParticleSpec {
     bool rotation_locked = false;
 };
 
-/// One broken bond, as recorded in the crack log.
+/// One broken bond, as recorded in the crack log (i, j: particle indices, remapped when the World renumbers).
 template <int D>
 struct BondBreak {
     real time = 0;
@@ -122,6 +127,23 @@ public:
     Vec<D> contact_point(std::size_t k) const;
     long neighbour_rebuilds() const { return rebuilds_; }
 
+    // ---- numbering ----------------------------------------------------------------------------------
+    /// Renumber the particles along the Z-order curve of their present positions (space_filling_curve.hpp), so
+    /// that particles close in space have close indices and the contact list walks the particle arrays nearly
+    /// in order. Every array the World keeps per particle, and every particle index it holds (contact lists,
+    /// crack log), follows; the contact lists are sorted again, and particles.id keeps each particle's input
+    /// number. Returns false, changing nothing, when the particles are already in curve order. Deterministic:
+    /// the new order depends on the positions only.
+    bool renumber_along_curve();
+    /// Renumber the particles in a given order: the particle at index order[k] becomes particle k (what
+    /// renumber_along_curve does with the curve's order). Throws InputError unless order is a permutation.
+    void reorder_particles(const std::vector<Index>& order);
+    /// How many renumberings changed the order so far, and the last one's map: renumbering()[old] = new index.
+    long renumber_count() const { return renumber_count_; }
+    const std::vector<Index>& renumbering() const { return new_index_of_old_; }
+    /// index_of_id()[id] = the present index of the particle with that input number.
+    std::vector<Index> index_of_id() const;
+
 private:
     friend struct CheckpointAccess<D>;
     void begin_step();
@@ -151,6 +173,9 @@ private:
     bool prepared_ = false;
     real skin_ = 0;
     long rebuilds_ = 0;
+    long renumber_count_ = 0;
+    long last_renumber_step_ = 0;           ///< step of the last renumbering (or of the start)
+    std::vector<Index> new_index_of_old_;   ///< the last renumbering
     CellGrid<D> grid_;
     std::vector<std::pair<Index, Index>> candidate_pairs_;
     ContactList<D> scratch_;       ///< the particle-pair list being rebuilt (afterwards: the previous one)

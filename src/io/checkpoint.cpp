@@ -74,7 +74,8 @@ struct CheckpointAccess {
         o.array(p.position), o.array(p.velocity), o.array(p.angular_velocity), o.array(p.orientation);
         o.array(p.radius), o.array(p.mass), o.array(p.inertia), o.array(p.material), o.array(p.constraint);
         o.array(p.rotation_locked), o.array(p.prescribed_velocity), o.array(p.force), o.array(p.torque);
-        o.array(p.initial_position);
+        o.array(p.initial_position), o.array(p.id);
+        o.value<std::int64_t>(w.renumber_count_), o.value<std::int64_t>(w.last_renumber_step_);
         write_list(o, w.contacts);
         o.value<std::uint64_t>(w.walls.size());
         for (const auto& wall : w.walls) {
@@ -118,7 +119,21 @@ struct CheckpointAccess {
         in.array(p.material, "particle materials", un), in.array(p.constraint, "constraints", un);
         in.array(p.rotation_locked, "rotation locks", un), in.array(p.prescribed_velocity, "prescribed velocities", un);
         in.array(p.force, "forces", un), in.array(p.torque, "torques", un);
-        in.array(p.initial_position, "initial positions", un);
+        in.array(p.initial_position, "initial positions", un), in.array(p.id, "particle numbers", un);
+        {
+            std::vector<char> seen(un, 0);
+            for (Index k = 0; k < n; ++k) {
+                const Index id = p.id[std::size_t(k)];
+                if (id < 0 || id >= n || seen[std::size_t(id)])
+                    in.fail(fmt::format("particle {} has the input number {}, out of range or given twice", k, id));
+                seen[std::size_t(id)] = 1;
+            }
+        }
+        w.renumber_count_ = long(in.value<std::int64_t>());
+        w.last_renumber_step_ = long(in.value<std::int64_t>());
+        if (w.renumber_count_ < 0 || w.last_renumber_step_ < 0 || w.last_renumber_step_ > w.step_)
+            in.fail("the renumbering count or step is out of range");
+        w.new_index_of_old_.clear();
         for (Index k = 0; k < n; ++k)
             if (p.material[k] < 0 || p.material[k] >= Index(w.materials.size()) || std::uint8_t(p.constraint[k]) > 2 ||
                 p.rotation_locked[k] > 1)
@@ -200,7 +215,7 @@ std::uint64_t setup_fingerprint(const World<D>& w, const std::string& experiment
     const auto& s = w.settings;
     f.value(s.thickness), f.value(s.gravity), f.value(std::uint8_t(s.auto_time_step)), f.value(s.time_step);
     f.value(s.time_step_safety), f.value(std::uint8_t(s.allow_unstable_time_step)), f.value(std::uint8_t(s.damping_form));
-    f.value(s.neighbour_skin);
+    f.value(s.neighbour_skin), f.value<std::int64_t>(s.renumber_interval);
     f.value<std::uint64_t>(w.materials.size());
     for (const auto& m : w.materials) {
         f.string(m.name);
@@ -216,7 +231,7 @@ std::uint64_t setup_fingerprint(const World<D>& w, const std::string& experiment
         }
     const auto& p = w.particles;
     f.value<std::int64_t>(p.size());
-    for (Index k = 0; k < p.size(); ++k) {
+    for (Index k : w.index_of_id()) {  // by input number: the same for the scenario and a renumbered world
         f.value(p.initial_position[k]), f.value(p.radius[k]), f.value(p.mass[k]), f.value(p.material[k]);
         f.value(p.constraint[k]), f.value(p.rotation_locked[k]);
     }

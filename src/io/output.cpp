@@ -1,5 +1,7 @@
 #include "io/output.hpp"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 #include <fmt/os.h>
 
@@ -66,8 +68,8 @@ void write_particles_csv(const std::string& path, const World<D>& world) {
     out << ",radius [m],intact_bonds\n";
     const auto bonds = world.intact_bonds_per_particle();
     const auto& p = world.particles;
-    for (Index i = 0; i < p.size(); ++i) {
-        std::string row = fmt::format("{}", i);
+    for (Index i : world.index_of_id()) {  // by input number, whatever the World's present numbering
+        std::string row = fmt::format("{}", p.id[std::size_t(i)]);
         for (int k = 0; k < D; ++k) row += fmt::format(",{:.12g}", p.position[i][k]);
         for (int k = 0; k < D; ++k) row += fmt::format(",{:.9g}", p.velocity[i][k]);
         if constexpr (D == 2)
@@ -85,8 +87,10 @@ void write_broken_bonds_csv(const std::string& path, const World<D>& world) {
     out << "time [s],step,particle_i,particle_j";
     for (int k = 0; k < D; ++k) out << ',' << kAxis[k] << " [m]";
     out << ",mode,normal_force [" << force_unit<D>() << "],shear_force [" << force_unit<D>() << "]\n";
+    const auto& id = world.particles.id;
     for (const auto& e : world.broken_bonds) {
-        std::string row = fmt::format("{:.9g},{},{},{}", e.time, e.step, e.i, e.j);
+        const Index a = id[std::size_t(e.i)], b = id[std::size_t(e.j)];  // input numbers
+        std::string row = fmt::format("{:.9g},{},{},{}", e.time, e.step, std::min(a, b), std::max(a, b));
         for (int k = 0; k < D; ++k) row += fmt::format(",{:.9g}", e.point[k]);
         row += fmt::format(",{},{:.9g},{:.9g}\n", break_mode_name(e.mode), e.normal_force, e.shear_force);
         out << row;
@@ -98,7 +102,7 @@ void write_specimen_csv(const std::string& path, const World<D>& world) {
     std::ofstream out = open_or_throw(path);
     out << (D == 2 ? "x,y" : "x,y,z") << ",radius,material,fixed\n";
     const auto& p = world.particles;
-    for (Index i = 0; i < p.size(); ++i) {
+    for (Index i : world.index_of_id()) {  // in the input's order
         std::string row;
         for (int k = 0; k < D; ++k) row += fmt::format("{:.17g},", p.initial_position[i][k]);
         row += fmt::format("{:.17g},{},{}\n", p.radius[i], world.materials[std::size_t(p.material[i])].name,

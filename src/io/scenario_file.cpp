@@ -483,6 +483,7 @@ std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
         const std::string damping = s.choice("damping", {"non_viscous", "per_component"}, "non_viscous");
         w.settings.damping_form = damping == "non_viscous" ? DampingForm::NonViscous : DampingForm::PerComponent;
         w.settings.neighbour_skin = s.number("neighbour_skin", non_negative("m"), 0.0);
+        w.settings.renumber_interval = s.integer("renumber_interval", 0, 4'000'000'000L, 1000);
         s.finish();
     }
 
@@ -839,6 +840,10 @@ void read_specimen(TableReader& root, World<D>& w, Scenario& sc,
         ps.constraint = fixed[k] ? Constraint::Fixed : Constraint::Free;
         w.add_particle(ps);
     }
+    // A file's order is whatever wrote it: number the particles along the space-filling curve for locality
+    // (a generated specimen already is). The outputs keep the file's numbers (particles.id).
+    if (r.has("file") && w.settings.renumber_interval > 0 && w.renumber_along_curve())
+        sc.specimen["renumbered"] = "along the Z-order curve for locality; the outputs keep the file's row numbers";
     real r_min = radii[0];
     for (real x : radii) r_min = std::min(r_min, x);
     const real tolerance = r.number("gap_tolerance", non_negative("m"), 0.01 * r_min);

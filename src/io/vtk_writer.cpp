@@ -140,9 +140,20 @@ struct Piece {
     }
 };
 
+/// The files list the particles by their input number (particles.id), whatever the World's present
+/// numbering: point k of every frame is the same particle. index_of_id()[k]: that particle's index.
 template <int D>
-void particle_points(const World<D>& world, Piece& piece) {
-    for (const auto& x : world.particles.position) push3<D>(piece.points, x);
+void particle_points(const World<D>& world, const std::vector<Index>& index_of_id, Piece& piece) {
+    for (Index i : index_of_id) push3<D>(piece.points, world.particles.position[std::size_t(i)]);
+}
+
+/// values (per particle index) in the order of the input numbers.
+template <typename T>
+std::vector<T> in_id_order(const std::vector<T>& values, const std::vector<Index>& index_of_id) {
+    std::vector<T> out;
+    out.reserve(index_of_id.size());
+    for (Index i : index_of_id) out.push_back(values[std::size_t(i)]);
+    return out;
 }
 
 /// Per particle: the number of its bonds that have broken.
@@ -176,13 +187,14 @@ template <int D>
 void write_particles_vtu(const std::string& path, const World<D>& world) {
     const auto& p = world.particles;
     const std::size_t n = std::size_t(p.size());
+    const std::vector<Index> order = world.index_of_id();
     Piece piece;
-    particle_points(world, piece);
-    for (std::size_t i = 0; i < n; ++i) piece.add_cell(kVtkVertex, {std::int64_t(i)});
+    particle_points(world, order, piece);
+    for (std::size_t k = 0; k < n; ++k) piece.add_cell(kVtkVertex, {std::int64_t(k)});
 
     std::vector<double> velocity, displacement, spin;
     velocity.reserve(3 * n), displacement.reserve(3 * n), spin.reserve(3 * n);
-    for (std::size_t i = 0; i < n; ++i) {
+    for (Index i : order) {
         push3<D>(velocity, p.velocity[i]);
         push3<D>(displacement, p.position[i] - p.initial_position[i]);
         if constexpr (D == 2) {
@@ -197,14 +209,14 @@ void write_particles_vtu(const std::string& path, const World<D>& world) {
     const std::vector<std::int32_t> fragment(f.fragment_of.begin(), f.fragment_of.end());
     const std::vector<std::int32_t> material(p.material.begin(), p.material.end());
 
-    data_array(piece.point_data, "radius", 1, p.radius);
+    data_array(piece.point_data, "radius", 1, in_id_order(p.radius, order));
     data_array(piece.point_data, "velocity", 3, velocity);
     data_array(piece.point_data, "displacement", 3, displacement);
     data_array(piece.point_data, "angular_velocity", 3, spin);
-    data_array(piece.point_data, "intact_bonds", 1, intact);
-    data_array(piece.point_data, "broken_bonds", 1, broken_bonds_per_particle(world));
-    data_array(piece.point_data, "fragment", 1, fragment);
-    data_array(piece.point_data, "material", 1, material);
+    data_array(piece.point_data, "intact_bonds", 1, in_id_order(intact, order));
+    data_array(piece.point_data, "broken_bonds", 1, in_id_order(broken_bonds_per_particle(world), order));
+    data_array(piece.point_data, "fragment", 1, in_id_order(fragment, order));
+    data_array(piece.point_data, "material", 1, in_id_order(material, order));
     piece.write(path, world.time());
 }
 
@@ -218,8 +230,10 @@ void write_bonds_vtu(const std::string& path, const World<D>& world) {
     };
     // The broken pairs, by key, with the time of their break.
     std::vector<Line> broken;
+    // Lines join points, which are numbered by particle id.
+    const auto& id = world.particles.id;
     for (const auto& e : world.broken_bonds) {
-        Index a = e.i, b = e.j;
+        Index a = id[std::size_t(e.i)], b = id[std::size_t(e.j)];
         if (a > b) std::swap(a, b);
         broken.push_back({a, b, 0, 0.0, 0.0, e.time});
     }
@@ -232,7 +246,7 @@ void write_bonds_vtu(const std::string& path, const World<D>& world) {
     std::vector<Line> lines;
     const auto& c = world.contacts;
     for (std::size_t k = 0; k < c.size(); ++k) {
-        Index a = c.i[k], b = c.j[k];
+        Index a = id[std::size_t(c.i[k])], b = id[std::size_t(c.j[k])];
         if (a > b) std::swap(a, b);
         Line l{a, b, 1, c.normal_force[k], norm(c.load[k].force), -1.0};
         if (!c.bonded(k)) {
@@ -249,7 +263,7 @@ void write_bonds_vtu(const std::string& path, const World<D>& world) {
     std::sort(lines.begin(), lines.end());
 
     Piece piece;
-    particle_points(world, piece);
+    particle_points(world, world.index_of_id(), piece);
     std::vector<std::uint8_t> intact;
     std::vector<double> normal_force, force, break_time;
     for (const auto& l : lines) {

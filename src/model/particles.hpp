@@ -36,8 +36,29 @@ struct ParticleStore {
     std::vector<Vec<D>> force;               ///< F^n, resultant force of Eq. (3) before damping [N] (2D: N/m)
     std::vector<Spin<D>> torque;             ///< T^n, resultant moment [N m] (2D: N m/m)
     std::vector<Vec<D>> initial_position;    ///< x^0, for displacements in the output [m]
+    /// The particle's number in the input (the order it was added in), which every output file uses. The
+    /// index into these arrays may differ: World::renumber_along_curve reorders them for locality.
+    std::vector<Index> id;
 
     Index size() const { return Index(position.size()); }
+
+    /// Reorder every array: the particle at index order[k] moves to index k (order: a permutation).
+    void reorder(const std::vector<Index>& order) {
+        reorder_array(position, order), reorder_array(velocity, order), reorder_array(angular_velocity, order);
+        reorder_array(orientation, order), reorder_array(radius, order), reorder_array(mass, order);
+        reorder_array(inertia, order), reorder_array(material, order), reorder_array(constraint, order);
+        reorder_array(rotation_locked, order), reorder_array(prescribed_velocity, order);
+        reorder_array(force, order), reorder_array(torque, order), reorder_array(initial_position, order);
+        reorder_array(id, order);
+    }
+
+    /// a[k] <- a[order[k]] for every k.
+    template <typename T>
+    static void reorder_array(std::vector<T>& a, const std::vector<Index>& order) {
+        std::vector<T> moved(a.size());
+        for (std::size_t k = 0; k < a.size(); ++k) moved[k] = a[std::size_t(order[k])];
+        a.swap(moved);
+    }
 };
 
 /// Mass and moment of inertia of one particle. 2D disc of thickness t: m = rho pi r^2 t, I = m r^2 / 2.

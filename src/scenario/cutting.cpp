@@ -346,6 +346,14 @@ template <int D>
 void CuttingTest<D>::before_step(World<D>&) {}
 
 template <int D>
+void CuttingTest<D>::renumber(const std::vector<Index>& new_index_of_old) {
+    std::vector<Index> order(new_index_of_old.size());  // order[new] = old
+    for (std::size_t old = 0; old < order.size(); ++old) order[std::size_t(new_index_of_old[old])] = Index(old);
+    ParticleStore<D>::reorder_array(support_, order);
+    ParticleStore<D>::reorder_array(detached_at_, order);
+}
+
+template <int D>
 void CuttingTest<D>::after_step(const World<D>& world) {
     const auto& tool = world.walls[tool_];
     cutting_ = -tool.force[0];

@@ -102,6 +102,7 @@ public:
     void setup(World<D>& world) override;
     void before_step(World<D>& world) override;
     void after_step(const World<D>& world) override;
+    void renumber(const std::vector<Index>& new_index_of_old) override;
     bool finished() const override { return finished_; }
     real time_limit(const World<D>& world) const override;
     std::vector<std::string> history_columns() const override;
@@ -115,6 +116,8 @@ public:
     const std::vector<ChipEvent>& chips() const { return chips_; }
     const std::vector<Vec<D>>& tool_outline() const { return outline_; }
     Index tool_wall() const { return tool_; }
+    /// Per particle: 1 when it belongs to the fixed support (the base and the far end of the rock).
+    const std::vector<std::uint8_t>& support() const { return support_; }
     /// The width that carries the cut [m]: 2D 1 m (per metre); 3D the tool's width at the depth of cut,
     /// at most the specimen's width. Forces "per width" are divided by it.
     real cut_width() const { return width_; }

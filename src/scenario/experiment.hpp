@@ -1,7 +1,9 @@
 // An experiment drives a World: it adds its walls and constraints, steers them every step, measures, and
 // says when it is done. The laboratory tests (compression, tension, Brazilian) and the cutting test are
 // experiments; a `free` scenario has none. The run loop (scenario/run.cpp) calls the hooks in this order:
-// setup() once before World::prepare(), then before_step(), World::step(), after_step() every step.
+// setup() once before World::prepare(), then before_step(), World::step(), after_step() every step; when the
+// step renumbered the particles (WorldSettings::renumber_interval), renumber() between World::step() and
+// after_step().
 #pragma once
 
 #include <memory>
@@ -23,6 +25,9 @@ public:
     virtual void setup(World<D>& world) = 0;
     virtual void before_step(World<D>& world) { (void)world; }
     virtual void after_step(const World<D>& world) = 0;
+    /// The World has renumbered its particles: new_index_of_old[old index] = new index. Every particle index
+    /// and every per-particle array the experiment holds must follow.
+    virtual void renumber(const std::vector<Index>& new_index_of_old) = 0;
     /// Simulated time after which the run stops when the scenario gives no duration [s].
     virtual real time_limit(const World<D>& world) const {
         (void)world;

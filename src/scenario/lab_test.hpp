@@ -35,6 +35,7 @@ public:
     void setup(World<D>& world) override;
     void before_step(World<D>& world) override;
     void after_step(const World<D>& world) override;
+    void renumber(const std::vector<Index>& new_index_of_old) override;
     bool finished() const override { return finished_; }
     real time_limit(const World<D>& world) const override;
     std::vector<std::string> history_columns() const override;

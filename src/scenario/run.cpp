@@ -47,9 +47,9 @@ public:
                 lo[k] = std::min(lo[k], p.initial_position[i][k] - p.radius[i]),
                 hi[k] = std::max(hi[k], p.initial_position[i][k] + p.radius[i]);
             r_min = std::min(r_min, p.radius[i]);
-            if (p.constraint[i] == Constraint::PrescribedVelocity) kinematic_.push_back(i);
         }
         centre_ = 0.5 * (lo + hi);
+        find_kinematic(w);
         limit_ = domain_limit > 0 ? domain_limit : 100.0 * norm(hi - lo);
         for (int a = 0; a < w.interactions.material_count(); ++a)
             for (int b = 0; b < w.interactions.material_count(); ++b)
@@ -60,6 +60,9 @@ public:
         // An energy scale for a world at rest: every particle in a contact compressed by 1% of the smallest radius.
         floor_ = real(p.size()) * 0.5 * stiffness_ * (0.01 * r_min) * (0.01 * r_min);
     }
+
+    /// The particles moving at a prescribed velocity, found again after a restart or a renumbering.
+    void refresh_indices(const World<D>& w) { find_kinematic(w); }
 
     /// The state at the start of a run (not of a restart: that comes from the checkpoint).
     void start(const World<D>& w, RunLoopState& loop) const {
@@ -100,14 +103,19 @@ public:
         }
         if (far >= 0 && far2 > limit_ * limit_)
             throw RunError(fmt::format(
-                "step {} (t = {:.6g} s): particle {} left the domain: it is {:.4g} m from the centre of the initial "
+                "step {} (t = {:.6g} s): particle {} left the domain (numbered in the input's order): it is {:.4g} m from the centre of the initial "
                 "specimen, beyond the limit of {:.4g} m (simulation.domain_limit; default 100 x the specimen's size). "
                 "The run went unstable or the particle was flung out. {}",
-                step, w.time(), far, std::sqrt(far2), limit_, hint(w)));
+                step, w.time(), p.id[std::size_t(far)], std::sqrt(far2), limit_, hint(w)));
         if (step <= kEarlySteps) loop.kinetic_early_max = std::max(loop.kinetic_early_max, ke);
     }
 
 private:
+    void find_kinematic(const World<D>& w) {
+        kinematic_.clear();
+        for (Index i = 0; i < w.particles.size(); ++i)
+            if (w.particles.constraint[i] == Constraint::PrescribedVelocity) kinematic_.push_back(i);
+    }
     static real free_kinetic_energy(const World<D>& w) {
         const auto& p = w.particles;
         real e = 0;
@@ -184,7 +192,7 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
     const long bonds_initial = world.intact_bond_count();
     const long checkpoint_every = opt.checkpoint_every >= 0 ? opt.checkpoint_every : sc.control.checkpoint_interval;
     const std::string checkpoint_path = dir + "checkpoint.bin";
-    const StabilityMonitor<D> monitor(world, sc.control.domain_limit);
+    StabilityMonitor<D> monitor(world, sc.control.domain_limit);
     RunLoopState loop;
     loop.peak_force.assign(world.walls.size(), 0.0);
     monitor.start(world, loop);
@@ -194,6 +202,7 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
     std::string kept_history;
     if (restarted) {
         loop = read_checkpoint<D>(opt.restart_file, world, experiment, sc.type);
+        monitor.refresh_indices(world);  // the checkpoint's numbering may differ from the scenario's
         std::string source = dir + "history.csv";
         if (!fs::exists(source)) source = (fs::path(opt.restart_file).parent_path() / "history.csv").string();
         kept_history = history_rows_up_to(source, loop.steps_done);
@@ -234,6 +243,7 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
     const long done_at_start = done;
     // A checkpoint written at the step the experiment's stop rule was met continues with no step.
     const bool already_finished = restarted && experiment && experiment->finished();
+    long renumbers_seen = world.renumber_count();
     try {
         for (; !already_finished && (by_time ? !time_reached() : done < total_steps); ++done) {
             if (opt.stop_requested && opt.stop_requested()) {
@@ -247,6 +257,11 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
             }
             if (experiment) experiment->before_step(world);
             world.step();
+            if (world.renumber_count() != renumbers_seen) {  // the step renumbered the particles
+                renumbers_seen = world.renumber_count();
+                if (experiment) experiment->renumber(world.renumbering());
+                monitor.refresh_indices(world);
+            }
             if (experiment) experiment->after_step(world);
             for (std::size_t w = 0; w < world.walls.size(); ++w)
                 loop.peak_force[w] = std::max(loop.peak_force[w], norm(world.walls[w].force));
@@ -315,6 +330,7 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
     s["kinetic_energy"] = world.kinetic_energy();
     s["elastic_energy"] = world.elastic_energy();
     s["neighbour_rebuilds"] = world.neighbour_rebuilds();
+    s["renumberings"] = world.renumber_count();  // along the space-filling curve, at load and during the run
     s["wall_seconds"] = wall_seconds;
     s["threads"] = thread_count();
     s["particle_steps_per_second"] = wall_seconds > 0 ? double(world.particles.size()) * double(done - done_at_start) / wall_seconds : 0.0;

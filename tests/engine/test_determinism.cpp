@@ -25,7 +25,7 @@ struct CutRun {
     std::unique_ptr<CuttingTest<2>> cut;
 };
 
-CutRun cutting_run(int threads, long steps) {
+CutRun cutting_run(int threads, long steps, long renumber_interval = 0) {
     set_thread_count(threads);
     CutRun r;
     r.world = test::small_world<2>({2650.0, 2e10, 2e10, 0.839, 1e5, 1e6, 0.2});
@@ -38,6 +38,7 @@ CutRun cutting_run(int threads, long steps) {
     const Packing<2> pk = generate_packing(s);
     for (std::size_t k = 0; k < pk.radius.size(); ++k) test::add_ball<2>(r.world, pk.position[k], pk.radius[k]);
     r.world.bond_touching_pairs(1e-5);
+    r.world.settings.renumber_interval = renumber_interval;
     CuttingSpec c;
     c.depth = 0.015;
     c.speed = 20.0;        // fast, so that the tool breaks bonds within the test
@@ -47,7 +48,9 @@ CutRun cutting_run(int threads, long steps) {
     r.world.prepare();
     for (long k = 0; k < steps; ++k) {
         r.cut->before_step(r.world);
+        const long renumbered = r.world.renumber_count();
         r.world.step();
+        if (r.world.renumber_count() != renumbered) r.cut->renumber(r.world.renumbering());
         r.cut->after_step(r.world);
     }
     return r;
@@ -55,14 +58,19 @@ CutRun cutting_run(int threads, long steps) {
 
 }  // namespace
 
-TEST(Determinism, OneAndTwoThreadsGiveIdenticalBits) {
+void expect_one_and_two_threads_identical(long renumber_interval) {
     const int before = thread_count();
     const long steps = 600;
-    CutRun one = cutting_run(1, steps);
-    CutRun two = cutting_run(2, steps);
+    CutRun one = cutting_run(1, steps, renumber_interval);
+    CutRun two = cutting_run(2, steps, renumber_interval);
     set_thread_count(before);
     ASSERT_GT(one.world.broken_bond_count(), 0) << "the test must exercise bond breakage";
     ASSERT_GT(one.world.neighbour_rebuilds(), 1) << "the test must exercise neighbour rebuilds";
+    if (renumber_interval > 0) {
+        ASSERT_GT(one.world.renumber_count(), 1) << "the test must exercise renumbering";
+    }
+    EXPECT_EQ(one.world.renumber_count(), two.world.renumber_count());
+    EXPECT_EQ(one.world.particles.id, two.world.particles.id);
     EXPECT_EQ(one.world.broken_bond_count(), two.world.broken_bond_count());
     EXPECT_TRUE(same_bits(one.world.particles.position, two.world.particles.position));
     EXPECT_TRUE(same_bits(one.world.particles.velocity, two.world.particles.velocity));
@@ -73,6 +81,11 @@ TEST(Determinism, OneAndTwoThreadsGiveIdenticalBits) {
     const real e1 = one.world.kinetic_energy(), e2 = two.world.kinetic_energy();
     EXPECT_EQ(std::memcmp(&e1, &e2, sizeof(real)), 0);
 }
+
+TEST(Determinism, OneAndTwoThreadsGiveIdenticalBits) { expect_one_and_two_threads_identical(0); }
+
+// The same with the particles renumbered along the curve every 100 steps (at the next rebuild).
+TEST(Determinism, OneAndTwoThreadsGiveIdenticalBitsWhileRenumbering) { expect_one_and_two_threads_identical(100); }
 
 TEST(Determinism, NeighbourSearchIsTheSameForAnyThreadCountAndSpread) {
     // 3,000 discs in a 60 mm square (above the threaded search's 1,024) plus a few flung 2 m away, so that

@@ -3,6 +3,7 @@
 // in which the tool touches the rock with finite, positive forces.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -289,6 +290,57 @@ TEST(Cutting3d, ShortWedgeCutTouchesTheRockWithFinitePositiveForces) {
     ASSERT_TRUE(walls.good());
     const std::string vtu((std::istreambuf_iterator<char>(walls)), std::istreambuf_iterator<char>());
     EXPECT_NE(vtu.find(fmt::format("NumberOfCells=\"{}\"", tool_triangles + 2)), std::string::npos);
+}
+
+// The cut's record of which particles are the fixed support follows a renumbering, made in random order
+// after the set-up and along the curve during the run.
+TEST(Cutting2d, SupportFollowsRenumbering) {
+    const std::string text = fmt::format(R"(
+[simulation]
+dimension = 2
+steps = 600
+output_interval = 100
+threads = 1
+renumber_interval = 50
+
+[scenario]
+type = "cutting"
+depth = 0.005
+speed = 20.0
+start_gap = 1e-5
+fragment_interval = 50
+
+{}
+
+[specimen]
+material = "rock"
+size = [0.02, 0.02]
+radius_min = 0.0006
+radius_max = 0.0009
+count = 190
+seed = 3
+)",
+                                         paper_rock_toml());
+    Scenario sc = read_scenario(text, "cut_renumbered.toml");
+    auto& w = *std::get<std::unique_ptr<World<2>>>(sc.world);
+    auto& cut = dynamic_cast<CuttingTest<2>&>(*std::get<std::unique_ptr<Experiment<2>>>(sc.experiment));
+    const long supported = std::count(cut.support().begin(), cut.support().end(), 1);
+    ASSERT_GT(supported, 10);
+    std::vector<Index> order(std::size_t(w.particles.size()));
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = Index((k * 37) % order.size());  // 190 and 37: coprime
+    w.reorder_particles(order);
+    cut.renumber(w.renumbering());
+    RunOptions opt;
+    opt.out_dir = (std::filesystem::path(testing::TempDir()) / "rockdem_cut_renumbered").string();
+    opt.quiet = true;
+    const nlohmann::json s = run_scenario(sc, opt);
+    ASSERT_EQ(s["status"], "completed");
+    EXPECT_GE(s["renumberings"].get<long>(), 2) << "after the set-up and during the run";
+    EXPECT_GT(s["results"]["bonds_broken"].get<long>(), 0);
+    ASSERT_EQ(cut.support().size(), std::size_t(w.particles.size()));
+    EXPECT_EQ(std::count(cut.support().begin(), cut.support().end(), 1), supported);
+    for (Index i = 0; i < w.particles.size(); ++i)
+        EXPECT_EQ(cut.support()[std::size_t(i)] == 1, w.particles.constraint[std::size_t(i)] == Constraint::Fixed) << i;
 }
 
 }  // namespace

@@ -4,9 +4,15 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <numeric>
+#include <sstream>
 #include <string>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "core/random.hpp"
 
 #include "io/scenario_file.hpp"
 #include "scenario/builtin.hpp"
@@ -15,14 +21,16 @@
 namespace rockdem {
 namespace {
 
-// The paper's micro-parameters (section 6) on a small specimen of the paper's discs (r 1-1.5 mm).
-std::string lab_scenario(const std::string& type, const std::string& specimen) {
+// A lab test of the paper's micro-parameters (section 6) on the specimen of the `[specimen]` lines given;
+// `simulation`: extra [simulation] lines.
+std::string lab_scenario_with(const std::string& type, const std::string& specimen, const std::string& simulation = "") {
     return fmt::format(R"(
 [simulation]
 dimension = 2
 time_step = "auto"
 output_interval = 1000
 threads = 1
+{}
 
 [scenario]
 type = "{}"
@@ -31,12 +39,14 @@ type = "{}"
 
 [specimen]
 material = "rock"
-radius_min = 0.001
-radius_max = 0.0015
-seed = 1
 {}
 )",
-                       type, paper_rock_toml(), specimen);
+                       simulation, type, paper_rock_toml(), specimen);
+}
+
+// The same on a generated specimen of the paper's discs (r 1-1.5 mm).
+std::string lab_scenario(const std::string& type, const std::string& specimen) {
+    return lab_scenario_with(type, "radius_min = 0.001\nradius_max = 0.0015\nseed = 1\n" + specimen);
 }
 
 // 30 x 30 mm, 145 discs (solid fraction 0.81, 3.7 bonds per disc), and a 30 mm disc as dense. Small and fast
@@ -109,6 +119,107 @@ TEST(LabTest, BrazilianGivesPositiveStrength) {
     EXPECT_GT(r["tensile_strength"].get<real>(), 0);
     EXPECT_GT(r["bonds_broken"].get<long>(), 0);
     EXPECT_TRUE(r["reached_stop_rule"].get<bool>());
+}
+
+std::vector<std::vector<std::string>> read_csv(const std::string& path) {
+    std::ifstream in(path);
+    std::vector<std::vector<std::string>> rows;
+    std::string line;
+    while (std::getline(in, line)) {
+        std::vector<std::string> cells;
+        std::stringstream ls(line);
+        std::string c;
+        while (std::getline(ls, c, ',')) cells.push_back(c);
+        rows.push_back(cells);
+    }
+    return rows;
+}
+
+// A specimen file in random order is renumbered along the curve when it is read, and again during the run
+// (simulation.renumber_interval); the grips follow, the outputs keep the file's numbers, and the test gives
+// what the same file gives with the file's own numbering.
+TEST(LabTest, ShuffledSpecimenFileIsRenumberedAndKeepsItsNumbers) {
+    namespace fs = std::filesystem;
+    const std::string text = lab_scenario("compression", kSquare);
+    const nlohmann::json generated = run(text, "compression_source");
+    ASSERT_EQ(generated["status"], "completed");
+    const fs::path dir = fs::path(testing::TempDir()) / "rockdem_lab_compression_source";
+    auto rows = read_csv((dir / "specimen.csv").string());
+    ASSERT_GT(rows.size(), 100u);
+    const std::vector<std::string> header = rows[0];
+    rows.erase(rows.begin());
+    Random rng(3);
+    for (std::size_t k = rows.size(); k > 1; --k) std::swap(rows[k - 1], rows[std::size_t(rng.uniform() * real(k))]);
+    const std::string file = (fs::path(testing::TempDir()) / "rockdem_shuffled_specimen.csv").string();
+    {
+        std::ofstream out(file);
+        for (const auto& row : std::vector<std::vector<std::string>>{header})
+            out << fmt::format("{}\n", fmt::join(row, ","));
+        for (const auto& row : rows) out << fmt::format("{}\n", fmt::join(row, ","));
+    }
+    auto scenario = [&](long interval) {
+        return lab_scenario_with("compression", fmt::format("file = \"{}\"", file), fmt::format("renumber_interval = {}", interval));
+    };
+    const nlohmann::json plain = run(scenario(0), "compression_file_order");
+    const nlohmann::json at_load = run(scenario(1'000'000'000), "compression_renumbered_at_load");
+    const nlohmann::json renumbered = run(scenario(1), "compression_renumbered");
+    ASSERT_EQ(plain["status"], "completed");
+    ASSERT_EQ(renumbered["status"], "completed");
+    EXPECT_FALSE(plain["specimen"].contains("renumbered"));
+    EXPECT_TRUE(renumbered["specimen"].contains("renumbered"));
+    EXPECT_EQ(plain["renumberings"].get<long>(), 0);
+    EXPECT_EQ(at_load["renumberings"].get<long>(), 1);
+    EXPECT_GE(renumbered["renumberings"].get<long>(), 3) << "at the load and during the run (at every rebuild)";
+    EXPECT_EQ(renumbered["results"]["bonds_initial"], plain["results"]["bonds_initial"]);
+    for (const char* key : {"youngs_modulus", "poisson_ratio", "peak_stress"}) {
+        // Renumbered during the run or only at the load: the same forces added in nearly the same order.
+        const real a = at_load["results"][key].get<real>(), b = renumbered["results"][key].get<real>();
+        EXPECT_NEAR(b, a, 1e-9 * std::abs(a)) << key;
+        // In the file's order, every sum adds in another order: the rounding differs from the first step,
+        // and the bond breaks before the peak carry it to 1e-7 (E) - 1e-5 (peak) here.
+        const real c = plain["results"][key].get<real>();
+        EXPECT_NEAR(b, c, 1e-4 * std::abs(c)) << key;
+    }
+    // particles.csv: the file's numbers, in the file's order, with the file's radii.
+    const auto out_plain = read_csv((fs::path(testing::TempDir()) / "rockdem_lab_compression_file_order" / "particles.csv").string());
+    const auto out_renumbered = read_csv((fs::path(testing::TempDir()) / "rockdem_lab_compression_renumbered" / "particles.csv").string());
+    ASSERT_EQ(out_renumbered.size(), rows.size() + 1);
+    ASSERT_EQ(out_plain.size(), rows.size() + 1);
+    const std::size_t radius_column = 1 + 2 + 2 + 1;  // id, x, y, vx, vy, wz, radius
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+        ASSERT_EQ(out_renumbered[k + 1][0], std::to_string(k));
+        EXPECT_EQ(out_renumbered[k + 1][radius_column], fmt::format("{:.9g}", std::stod(rows[k][2])));  // 9 digits there
+        EXPECT_EQ(out_renumbered[k + 1][radius_column], out_plain[k + 1][radius_column]);
+    }
+    // The specimen written back is the file, row for row.
+    const auto specimen = read_csv((fs::path(testing::TempDir()) / "rockdem_lab_compression_renumbered" / "specimen.csv").string());
+    ASSERT_EQ(specimen.size(), rows.size() + 1);
+    for (std::size_t k = 0; k < rows.size(); ++k) EXPECT_EQ(specimen[k + 1], rows[k]);
+}
+
+// The tension grips follow a renumbering: the particles put in random order after the set-up (the
+// experiment told), the test gives what it gives in the generator's order, to rounding.
+TEST(LabTest, GripsFollowARenumbering) {
+    const std::string text = lab_scenario("tension", kSquare);
+    const nlohmann::json plain = run(text, "tension_plain_order");
+    Scenario sc = read_scenario(text, "tension_random_order.toml");
+    auto& w = *std::get<std::unique_ptr<World<2>>>(sc.world);
+    std::vector<Index> order(std::size_t(w.particles.size()));
+    std::iota(order.begin(), order.end(), Index(0));
+    Random rng(9);
+    for (std::size_t k = order.size(); k > 1; --k) std::swap(order[k - 1], order[std::size_t(rng.uniform() * real(k))]);
+    w.reorder_particles(order);
+    std::get<std::unique_ptr<Experiment<2>>>(sc.experiment)->renumber(w.renumbering());
+    RunOptions opt;
+    opt.out_dir = (std::filesystem::path(testing::TempDir()) / "rockdem_lab_tension_random_order").string();
+    opt.quiet = true;
+    const nlohmann::json shuffled = run_scenario(sc, opt);
+    ASSERT_EQ(shuffled["status"], "completed");
+    EXPECT_EQ(shuffled["renumberings"].get<long>(), 1);
+    for (const char* key : {"youngs_modulus", "tensile_strength"}) {
+        const real a = plain["results"][key].get<real>(), b = shuffled["results"][key].get<real>();
+        EXPECT_NEAR(b, a, 1e-6 * std::abs(a)) << key;
+    }
 }
 
 }  // namespace
