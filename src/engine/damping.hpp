@@ -3,6 +3,8 @@
 // per-component form (PFC's "local damping") applies the same rule to each Cartesian component.
 #pragma once
 
+#include <cmath>
+
 #include "core/vec.hpp"
 
 namespace rockdem {
@@ -11,6 +13,10 @@ enum class DampingForm : std::uint8_t {
     NonViscous,    ///< Eq. (16): F_damp = -alpha |F| v/|v|
     PerComponent,  ///< Cundall: F_damp,k = -alpha |F_k| sign(v_k)
 };
+
+/// -magnitude sign(v), and 0 where v is 0. Branch-free (the sign of a velocity component is unpredictable):
+/// the same bits as -alpha |F| (v > 0 ? 1 : -1) with magnitude = alpha |F|.
+inline real opposing(real magnitude, real v) { return v != 0 ? -std::copysign(magnitude, v) : 0.0; }
 
 /// Eq. (16) for a force (or a torque) F and the current velocity v (or angular velocity).
 template <int D>
@@ -22,15 +28,14 @@ inline Vec<D> damping_force(DampingForm form, real alpha, const Vec<D>& force, c
         return velocity * (-alpha * norm(force) / speed);  // Eq. (16)
     }
     Vec<D> d{};
-    for (int k = 0; k < D; ++k)
-        if (velocity[k] != 0) d[k] = -alpha * std::abs(force[k]) * (velocity[k] > 0 ? 1.0 : -1.0);
+    for (int k = 0; k < D; ++k) d[k] = opposing(alpha * std::abs(force[k]), velocity[k]);
     return d;
 }
 
 /// The 2D rotational case: the torque and the angular velocity are scalars, and both forms coincide.
 inline real damping_force(DampingForm, real alpha, real torque, real angular_velocity) {
-    if (alpha == 0 || angular_velocity == 0) return 0;
-    return -alpha * std::abs(torque) * (angular_velocity > 0 ? 1.0 : -1.0);  // Eq. (16)
+    if (alpha == 0) return 0;
+    return opposing(alpha * std::abs(torque), angular_velocity);  // Eq. (16)
 }
 
 }  // namespace rockdem
