@@ -647,6 +647,9 @@ std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
         TableReader b(*bn->as_table(), "bonding", file);
         if (b.has("gap_tolerance")) sc.bonds_installed += w.bond_touching_pairs(b.number("gap_tolerance", non_negative("m")));
         if (const toml::node* pn = b.node("pairs")) {
+            // The pairs name particles by their input number (particles.id): a specimen file has been
+            // renumbered for locality when it was read.
+            const std::vector<Index> index_of_id = w.index_of_id();
             const toml::array* a = pn->as_array();
             if (!a) b.fail("pairs", "must be an array of particle index pairs [[i, j], ...]");
             for (auto& e : *a) {
@@ -656,7 +659,7 @@ std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
                 const long i = long(*(*q)[0].value<int64_t>()), j = long(*(*q)[1].value<int64_t>());
                 if (i < 0 || j < 0 || i >= w.particles.size() || j >= w.particles.size() || i == j)
                     b.fail("pairs", fmt::format("[{}, {}]: indices must be distinct and in [0, {}]", i, j, w.particles.size() - 1));
-                w.add_bond(Index(i), Index(j));
+                w.add_bond(index_of_id[std::size_t(i)], index_of_id[std::size_t(j)]);
                 ++sc.bonds_installed;
             }
         }

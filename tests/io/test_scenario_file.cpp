@@ -3,8 +3,12 @@
 // reason (and the line where the key is); --set overrides change values before reading.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -181,6 +185,65 @@ TEST(ScenarioFile, BondingPairsAndGapTolerance) {
     Scenario one = read_scenario(kValid2D + "\n[bonding]\ngap_tolerance = 3e-6\n", "b.toml");
     EXPECT_EQ(one.bonds_installed, 1);
     expect_input_error(kValid2D + "\n[bonding]\npairs = [[0, 2]]\n", "bonding.pairs", {"[0, 2]", "[0, 1]"});
+}
+
+// A specimen file is renumbered along the curve when it is read; [bonding] pairs still name particles by
+// their row in the file (particles.id), and so does every particle afterwards.
+TEST(ScenarioFile, SpecimenFileRenumberedPairsNameTheFilesRows) {
+    // 60 discs on a 6 x 10 grid, listed column by column from the top right: far from the curve's order.
+    const std::string path = (std::filesystem::path(testing::TempDir()) / "rockdem_rows.csv").string();
+    std::vector<Vec2> rows;
+    {
+        std::ofstream out(path);
+        out << "x,y,radius\n";
+        for (int c = 5; c >= 0; --c)
+            for (int r = 9; r >= 0; --r) {
+                rows.push_back(Vec2{{0.002 * c, 0.002 * r}});
+                out << fmt::format("{:.17g},{:.17g},0.00099\n", rows.back()[0], rows.back()[1]);
+            }
+    }
+    const std::string text = fmt::format(R"([simulation]
+dimension = 2
+steps = 10
+
+[[materials]]
+name = "rock"
+density = 2650.0
+
+[[interactions]]
+materials = ["rock", "rock"]
+normal_stiffness = 2e10
+bond_tensile_strength = 1e5
+bond_shear_strength = 1e5
+
+[specimen]
+material = "rock"
+file = "{}"
+
+[bonding]
+pairs = [[0, 59], [7, 8]]
+)",
+                                         path);
+    Scenario sc = read_scenario(text, "rows.toml");
+    const auto& w = *std::get<std::unique_ptr<World<2>>>(sc.world);
+    ASSERT_TRUE(sc.specimen.contains("renumbered"));
+    ASSERT_EQ(w.particles.size(), 60);
+    long moved = 0;
+    for (Index k = 0; k < w.particles.size(); ++k) {
+        const Index id = w.particles.id[std::size_t(k)];
+        moved += id != k;
+        EXPECT_EQ(w.particles.position[std::size_t(k)][0], rows[std::size_t(id)][0]);
+        EXPECT_EQ(w.particles.position[std::size_t(k)][1], rows[std::size_t(id)][1]);
+    }
+    EXPECT_GT(moved, 30) << "the test needs a file far from the curve's order";
+    std::vector<std::pair<Index, Index>> bonded;
+    for (std::size_t k = 0; k < w.contacts.size(); ++k)
+        if (w.contacts.bonded(k)) {
+            const Index a = w.particles.id[std::size_t(w.contacts.i[k])], b = w.particles.id[std::size_t(w.contacts.j[k])];
+            bonded.push_back({std::min(a, b), std::max(a, b)});
+        }
+    std::sort(bonded.begin(), bonded.end());
+    EXPECT_EQ(bonded, (std::vector<std::pair<Index, Index>>{{0, 59}, {7, 8}}));
 }
 
 // ---- bad input: each names file, key and reason ------------------------------------------------------
