@@ -289,7 +289,7 @@ void World<D>::prepare() {
                 throw InputError("", "walls." + walls[pr.wall].name,
                                  fmt::format("particle {} starts inside the wall (centre {:.4g} m from it, radius "
                                              "{:.4g} m)",
-                                             p, distance, particles.radius[p]));
+                                             particles.id[std::size_t(p)], distance, particles.radius[p]));
         }
 
     real min_radius = std::numeric_limits<real>::max();

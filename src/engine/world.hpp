@@ -133,7 +133,7 @@ public:
     /// in order. Every array the World keeps per particle, and every particle index it holds (contact lists,
     /// crack log), follows; the contact lists are sorted again, and particles.id keeps each particle's input
     /// number. Returns false, changing nothing, when the particles are already in curve order. Deterministic:
-    /// the new order depends on the positions only.
+    /// the new order depends on the positions and the present order (of particles in one cell) only.
     bool renumber_along_curve();
     /// Renumber the particles in a given order: the particle at index order[k] becomes particle k (what
     /// renumber_along_curve does with the curve's order). Throws InputError unless order is a permutation.

@@ -676,7 +676,7 @@ std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
             }
             const long default_seed = sc.specimen.is_object() ? sc.specimen.value("seed", 1L) : 1L;
             spread.seed = std::uint64_t(b.integer("strength_seed", 0, std::numeric_limits<long>::max(), default_seed));
-            const BondStrengthStats st = apply_bond_strength_spread(w.contacts, spread);
+            const BondStrengthStats st = apply_bond_strength_spread(w.contacts, w.particles.id, spread);
             if (st.bonds == 0)
                 w.notices.push_back(fmt::format("warning: {}: bonding.strength_distribution = \"{}\": there are no bonds "
                                                 "to give strengths to", file, distribution));

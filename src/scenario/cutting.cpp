@@ -249,7 +249,7 @@ void CuttingTest<D>::setup(World<D>& world) {
             }
             if (inside || distance < p.radius[i])
                 throw InputError("", "scenario.start_gap",
-                                 fmt::format("the tool starts inside the rock (it overlaps particle {}); give a larger start_gap", i));
+                                 fmt::format("the tool starts inside the rock (it overlaps particle {}); give a larger start_gap", p.id[std::size_t(i)]));
         }
         tool_ = world.add_polyline("tool", profile, true, tool_material);
         world.walls[tool_].centre = tip;
@@ -294,7 +294,7 @@ void CuttingTest<D>::setup(World<D>& world) {
                 throw InputError("", "scenario.start_gap",
                                  fmt::format("the tool starts inside the rock (it overlaps sphere {} at ({:.4g}, {:.4g}, {:.4g}) m); "
                                              "give a larger start_gap or change the tool's shape or orientation",
-                                             i, x[0], x[1], x[2]));
+                                             p.id[std::size_t(i)], x[0], x[1], x[2]));
         }
         std::vector<WallPrimitive<3>> tris;
         tris.reserve(mesh.triangles.size());

@@ -124,7 +124,7 @@ void LabTest<D>::before_step(World<D>& world) {
 
 template <int D>
 void LabTest<D>::renumber(const std::vector<Index>& new_index_of_old) {
-    // Each group keeps its order (that of the input numbers), so that its sums add in the same order.
+    // Each group keeps its order (that of the set-up), so that its sums add in the same order.
     for (auto* group : {&bottom_grip_, &top_grip_, &left_side_, &right_side_})
         for (Index& i : *group) i = new_index_of_old[std::size_t(i)];
 }

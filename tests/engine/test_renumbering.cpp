@@ -133,6 +133,7 @@ void renumbering_is_a_relabelling() {
         EXPECT_TRUE(same_bits(b.contacts.shear_displacement[k], Vec<D>(sign * a.contacts.shear_displacement[s])));
         EXPECT_TRUE(same_bits(b.contacts.load[k].force, Vec<D>(sign * a.contacts.load[s].force)));
         EXPECT_TRUE(same_bits(b.contacts.load[k].torque_i, sign > 0 ? a.contacts.load[s].torque_i : a.contacts.load[s].torque_j));
+        EXPECT_TRUE(same_bits(b.contacts.load[k].torque_j, sign > 0 ? a.contacts.load[s].torque_j : a.contacts.load[s].torque_i));
     }
     EXPECT_GT(swapped, 0) << "the test must exercise pairs whose ends trade places";
 
@@ -148,6 +149,8 @@ void renumbering_is_a_relabelling() {
         ASSERT_GE(q, 0);
         EXPECT_TRUE(same_bits(b.wall_contacts.shear_displacement[k], a.wall_contacts.shear_displacement[std::size_t(q)]));
         EXPECT_EQ(b.wall_contacts.normal_force[k], a.wall_contacts.normal_force[std::size_t(q)]);
+        EXPECT_EQ(b.wall_contacts.state[k], a.wall_contacts.state[std::size_t(q)]);
+        EXPECT_TRUE(same_bits(b.wall_contacts.load[k].force, a.wall_contacts.load[std::size_t(q)].force));
     }
 
     // The crack log names the same pairs.

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numbers>
 #include <vector>
 
@@ -202,9 +203,11 @@ TEST(ScenarioFile, SpecimenFileRenumberedPairsNameTheFilesRows) {
                 out << fmt::format("{:.17g},{:.17g},0.00099\n", rows.back()[0], rows.back()[1]);
             }
     }
-    const std::string text = fmt::format(R"([simulation]
+    auto text = [&](long interval) {
+        return fmt::format(R"([simulation]
 dimension = 2
 steps = 10
+renumber_interval = {}
 
 [[materials]]
 name = "rock"
@@ -219,14 +222,31 @@ bond_shear_strength = 1e5
 [specimen]
 material = "rock"
 file = "{}"
+gap_tolerance = 0
 
 [bonding]
 pairs = [[0, 59], [7, 8]]
+gap_tolerance = 3e-5
+strength_distribution = "weibull"
+weibull_modulus = 3
 )",
-                                         path);
-    Scenario sc = read_scenario(text, "rows.toml");
+                           interval, path);
+    };
+    // Bonds by their particles' input numbers, with their strength factors.
+    auto bonds_by_id = [](const World<2>& w) {
+        std::map<std::pair<Index, Index>, float> b;
+        for (std::size_t k = 0; k < w.contacts.size(); ++k)
+            if (w.contacts.bonded(k)) {
+                const Index x = w.particles.id[std::size_t(w.contacts.i[k])], y = w.particles.id[std::size_t(w.contacts.j[k])];
+                b[{std::min(x, y), std::max(x, y)}] = w.contacts.bond_strength_factor[k];
+            }
+        return b;
+    };
+    Scenario sc = read_scenario(text(1000), "rows.toml");
+    Scenario plain = read_scenario(text(0), "rows_plain.toml");
     const auto& w = *std::get<std::unique_ptr<World<2>>>(sc.world);
     ASSERT_TRUE(sc.specimen.contains("renumbered"));
+    ASSERT_FALSE(plain.specimen.contains("renumbered"));
     ASSERT_EQ(w.particles.size(), 60);
     long moved = 0;
     for (Index k = 0; k < w.particles.size(); ++k) {
@@ -236,14 +256,21 @@ pairs = [[0, 59], [7, 8]]
         EXPECT_EQ(w.particles.position[std::size_t(k)][1], rows[std::size_t(id)][1]);
     }
     EXPECT_GT(moved, 30) << "the test needs a file far from the curve's order";
-    std::vector<std::pair<Index, Index>> bonded;
-    for (std::size_t k = 0; k < w.contacts.size(); ++k)
-        if (w.contacts.bonded(k)) {
-            const Index a = w.particles.id[std::size_t(w.contacts.i[k])], b = w.particles.id[std::size_t(w.contacts.j[k])];
-            bonded.push_back({std::min(a, b), std::max(a, b)});
-        }
-    std::sort(bonded.begin(), bonded.end());
-    EXPECT_EQ(bonded, (std::vector<std::pair<Index, Index>>{{0, 59}, {7, 8}}));
+    // The explicit pairs join the file's rows 0 and 59 (opposite corners), 7 and 8; the grid's neighbours are
+    // bonded too (6 x 9 + 5 x 10 = 104 pairs, the pair 7-8 among them); and every bond has the strength factor
+    // that the file's own numbering gives it.
+    const auto bonds = bonds_by_id(w), bonds_plain = bonds_by_id(*std::get<std::unique_ptr<World<2>>>(plain.world));
+    EXPECT_EQ(bonds.size(), 105u);
+    EXPECT_TRUE(bonds.count({0, 59}));
+    EXPECT_TRUE(bonds.count({7, 8}));
+    ASSERT_EQ(bonds.size(), bonds_plain.size());
+    long different = 0;
+    for (const auto& [pair, factor] : bonds) {
+        ASSERT_TRUE(bonds_plain.count(pair));
+        EXPECT_EQ(factor, bonds_plain.at(pair));
+        different += factor != 1.0f;
+    }
+    EXPECT_GT(different, 100) << "the test needs spread strengths";
 }
 
 // ---- bad input: each names file, key and reason ------------------------------------------------------
