@@ -15,8 +15,11 @@
 using namespace rockdem;
 
 namespace {
+// Named after the running test: CTest runs the tests of this file in parallel processes, and two of them
+// writing one file made each read the other's content.
 std::string temp_file(const std::string& name, const std::string& content) {
-    const auto path = std::filesystem::temp_directory_path() / ("rockdem_test_" + name);
+    const std::string test = testing::UnitTest::GetInstance()->current_test_info()->name();
+    const auto path = std::filesystem::temp_directory_path() / ("rockdem_test_" + test + "_" + name);
     std::ofstream(path, std::ios::binary) << content;
     return path.string();
 }
