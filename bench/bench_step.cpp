@@ -5,6 +5,8 @@
 //   (c) b3d_50k  : 49,677 bonded spheres in a 90 x 90 x 90 mm box
 //   a2d_2m       : (b)'s packing in a 3.5 x 3.5 m box, about 2 million discs (cost linear in N?)
 //   a2d_96k_shuffled: (b) with the particles numbered in random order (the cost of no spatial ordering)
+//   a2d_96k_renumbered: the shuffled block renumbered along the curve (World::renumber_along_curve) after
+//                 bonding: what the renumbering gives back
 //
 // Specimens: bench/packing.hpp ("drop and roll" deposition, deterministic and seeded), radii uniform in
 // [1, 1.5] mm, every pair with a gap <= 1e-5 m bonded. Loading: two planes touching the extreme particles
@@ -108,6 +110,7 @@ struct Case {
     ContactParams contact;
     long steps;
     bool shuffled = false;  ///< particles numbered at random instead of in deposition (bottom-up) order
+    bool renumbered = false;  ///< then renumbered along the space-filling curve, bonds and all
 };
 
 ContactParams params_2d() {
@@ -136,6 +139,8 @@ Case g_cases[] = {
     {"a2d_2m", packing_spec(2, 3.50, 3.50, 20264), params_2d(), 10},
     // (b) again with the particles numbered at random: what a specimen without spatial ordering costs
     {"a2d_96k_shuffled", packing_spec(2, 0.763, 0.763, 20262), params_2d(), 50, true},
+    // ... and renumbered along the curve after bonding (as the scenario reader does with a specimen file)
+    {"a2d_96k_renumbered", packing_spec(2, 0.763, 0.763, 20262), params_2d(), 50, true, true},
 };
 constexpr int kCases = int(sizeof(g_cases) / sizeof(g_cases[0]));
 
@@ -217,6 +222,14 @@ std::unique_ptr<World<D>> make_world(const Packing& pk, const ContactParams& cp,
     return w;
 }
 
+/// The world of case c (make_world, then the case's renumbering).
+template <int D>
+std::unique_ptr<World<D>> world_of_case(int c) {
+    auto w = make_world<D>(packing_of(c), g_cases[c].contact);
+    if (g_cases[c].renumbered) w->renumber_along_curve();
+    return w;
+}
+
 /// Fixes the step: 1e-7 s if that is at or below the critical estimate, else 0.8 x the estimate.
 template <int D>
 real prepare_with_time_step(World<D>& w) {
@@ -251,9 +264,8 @@ int thread_count() {
 
 template <int D>
 void BM_step(benchmark::State& state, int c) {
-    const Packing& pk = packing_of(c);
     const long long heap0 = g_live_bytes.load();
-    auto w = make_world<D>(pk, g_cases[c].contact);
+    auto w = world_of_case<D>(c);
     const real estimate = prepare_with_time_step(*w);
     w->run(kWarmupSteps);
     const long long world_bytes = g_live_bytes.load() - heap0;
@@ -292,7 +304,7 @@ template <int D>
 std::size_t held(const ParticleStore<D>& p) {
     return held(p.position) + held(p.velocity) + held(p.angular_velocity) + held(p.orientation) + held(p.radius) +
            held(p.mass) + held(p.inertia) + held(p.material) + held(p.constraint) + held(p.rotation_locked) +
-           held(p.prescribed_velocity) + held(p.force) + held(p.torque) + held(p.initial_position);
+           held(p.prescribed_velocity) + held(p.force) + held(p.torque) + held(p.initial_position) + held(p.id);
 }
 template <int D>
 std::size_t held(const ContactList<D>& c) {
@@ -313,7 +325,7 @@ void print_specimen(int c) {
     std::printf("         deposition: %ld drops, %ld too high, %ld stuck, %ld marginal rests, %.2f s\n", pk.drops,
                 pk.rejected_high, pk.rejected_stuck, pk.odd_rests, pk.build_seconds);
     const long long heap0 = g_live_bytes.load();
-    auto w = make_world<D>(pk, g_cases[c].contact);
+    auto w = world_of_case<D>(c);
     const real estimate = prepare_with_time_step(*w);
     w->run(kWarmupSteps);
     const double n = double(pk.centre.size()), total = double(g_live_bytes.load() - heap0);
@@ -351,7 +363,7 @@ void hash_bytes(std::uint64_t& h, const std::vector<T>& v) {
 /// speed change leaves the results bit for bit the same (the hash must not depend on the thread count).
 template <int D>
 void print_checksum(int c) {
-    auto w = make_world<D>(packing_of(c), g_cases[c].contact);
+    auto w = world_of_case<D>(c);
     prepare_with_time_step(*w);
     w->run(kWarmupSteps + g_cases[c].steps);
     std::uint64_t h = 0xcbf29ce484222325ULL;
