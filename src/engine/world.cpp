@@ -655,8 +655,7 @@ template <int D>
 void World<D>::reorder_particles(const std::vector<Index>& order) {
     const Index n = particles.size();
     if (Index(order.size()) != n) throw InputError("", "reorder_particles", "the order must list every particle once");
-    auto& new_of_old = new_index_of_old_;
-    new_of_old.assign(std::size_t(n), -1);
+    std::vector<Index> new_of_old(std::size_t(n), -1);  // checked in full before anything changes
     for (Index k = 0; k < n; ++k) {
         const Index old = order[std::size_t(k)];
         if (old < 0 || old >= n || new_of_old[std::size_t(old)] >= 0)
@@ -719,6 +718,7 @@ void World<D>::reorder_particles(const std::vector<Index>& order) {
     break_normal_force_.assign(contacts.size(), 0);
     break_shear_force_.assign(contacts.size(), 0);
     if (adjacency_start_.size() == std::size_t(n) + 1) rebuild_adjacency();
+    new_index_of_old_ = std::move(new_of_old);
     ++renumber_count_;
 }
 

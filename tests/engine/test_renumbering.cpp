@@ -9,6 +9,7 @@
 #include <map>
 #include <numeric>
 
+#include "core/error.hpp"
 #include "core/random.hpp"
 #include "specimen/packing.hpp"
 #include "support/world_builder.hpp"
@@ -214,3 +215,25 @@ TEST(Renumbering, IsARelabellingOfDiscs) { renumbering_is_a_relabelling<2>(); }
 TEST(Renumbering, IsARelabellingOfSpheres) { renumbering_is_a_relabelling<3>(); }
 TEST(Renumbering, PeriodicRenumberingFollowsThePlainRunDiscs) { periodic_renumbering_follows_the_plain_run<2>(); }
 TEST(Renumbering, PeriodicRenumberingFollowsThePlainRunSpheres) { periodic_renumbering_follows_the_plain_run<3>(); }
+
+// An order that is not a permutation is refused, and the world is left as it was.
+TEST(Renumbering, BadOrderIsRefusedAndChangesNothing) {
+    World<2> w = test::small_world<2>();
+    for (int k = 0; k < 4; ++k) test::add_ball<2>(w, test::v2(0.003 * k, 0.0), 0.001);
+    w.add_bond(0, 1);
+    const World<2> before = w;
+    EXPECT_THROW(w.reorder_particles({0, 1, 2}), InputError);     // too short
+    EXPECT_THROW(w.reorder_particles({0, 1, 1, 3}), InputError);  // twice
+    EXPECT_THROW(w.reorder_particles({0, 1, 2, 4}), InputError);  // out of range
+    EXPECT_EQ(w.renumber_count(), 0);
+    EXPECT_TRUE(w.renumbering().empty());
+    EXPECT_EQ(w.particles.id, before.particles.id);
+    EXPECT_TRUE(w.particles.position == before.particles.position);
+    EXPECT_EQ(w.contacts.i, before.contacts.i);
+    w.reorder_particles({3, 2, 1, 0});
+    EXPECT_EQ(w.renumbering(), (std::vector<Index>{3, 2, 1, 0}));
+    EXPECT_EQ(w.particles.id, (std::vector<Index>{3, 2, 1, 0}));
+    ASSERT_EQ(w.contacts.size(), 1u);
+    EXPECT_EQ(w.contacts.i[0], 2);  // the bond 0-1 is now 3-2, stored as (2, 3)
+    EXPECT_EQ(w.contacts.j[0], 3);
+}
