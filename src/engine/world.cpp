@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <set>
+#include <tuple>
 
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "core/permutation.hpp"
 #include "engine/time_step.hpp"
 #include "neighbour/space_filling_curve.hpp"
 
@@ -50,6 +53,15 @@ std::array<real, 4> rotate_quaternion(const std::array<real, 4>& q, const Vec3& 
     const real scale = 1.5 - 0.5 * (p[0] * p[0] + p[1] * p[1] + p[2] * p[2] + p[3] * p[3]);
     for (real& v : p) v *= scale;
     return p;
+}
+
+/// The slot numbers 0..m-1 sorted by key(slot) (unique keys: a contact list's (i, j)).
+template <typename Key>
+std::vector<std::size_t> slots_sorted_by(std::size_t m, Key key) {
+    std::vector<std::size_t> slot(m);
+    for (std::size_t k = 0; k < m; ++k) slot[k] = k;
+    std::sort(slot.begin(), slot.end(), [&](std::size_t x, std::size_t y) { return key(x) < key(y); });
+    return slot;
 }
 
 }  // namespace
@@ -654,63 +666,46 @@ bool World<D>::renumber_along_curve() {
 template <int D>
 void World<D>::reorder_particles(const std::vector<Index>& order) {
     const Index n = particles.size();
-    if (Index(order.size()) != n) throw InputError("", "reorder_particles", "the order must list every particle once");
-    std::vector<Index> new_of_old(std::size_t(n), -1);  // checked in full before anything changes
-    for (Index k = 0; k < n; ++k) {
-        const Index old = order[std::size_t(k)];
-        if (old < 0 || old >= n || new_of_old[std::size_t(old)] >= 0)
-            throw InputError("", "reorder_particles", "the order must list every particle once");
-        new_of_old[std::size_t(old)] = k;
-    }
+    std::optional<std::vector<Index>> inverse;  // checked in full before anything changes
+    if (Index(order.size()) != n || !(inverse = inverse_permutation(order)))
+        throw InputError("", "reorder_particles", "the order must list every particle once");
+    const std::vector<Index>& new_of_old = *inverse;
 
     // The particles and what the World keeps per particle (the ones not yet sized stay empty).
     particles.reorder(order);
     for (std::vector<real>* a : {&inverse_mass_, &inverse_inertia_, &kinetic_energy_h_, &clearance_, &wall_clearance_})
-        if (a->size() == std::size_t(n)) ParticleStore<D>::reorder_array(*a, order);
-    if (position_at_build_.size() == std::size_t(n)) ParticleStore<D>::reorder_array(position_at_build_, order);
+        if (a->size() == std::size_t(n)) *a = permuted(*a, order);
+    if (position_at_build_.size() == std::size_t(n)) position_at_build_ = permuted(position_at_build_, order);
 
     // Particle pairs: new indices, i < j again, sorted by (i, j) again. A pair whose ends swap sees its
     // normal and its relative motion reversed: its tangential spring and its force change sign, and its
     // two torques trade places. F_n, d0 and the strengths are symmetric.
-    {
-        const std::size_t m = contacts.size();
-        std::vector<std::size_t> slot(m);
-        std::vector<std::pair<Index, Index>> key(m);
-        for (std::size_t k = 0; k < m; ++k) {
-            const Index a = new_of_old[std::size_t(contacts.i[k])], b = new_of_old[std::size_t(contacts.j[k])];
-            key[k] = {std::min(a, b), std::max(a, b)};
-            slot[k] = k;
+    auto renumbered = [&](Index i) { return new_of_old[std::size_t(i)]; };
+    auto pair_key = [&](std::size_t slot) {
+        const Index a = renumbered(contacts.i[slot]), b = renumbered(contacts.j[slot]);
+        return std::pair{std::min(a, b), std::max(a, b)};
+    };
+    scratch_.clear();
+    for (std::size_t k : slots_sorted_by(contacts.size(), pair_key)) {
+        scratch_.push_back_copy(contacts, k);
+        std::tie(scratch_.i.back(), scratch_.j.back()) = pair_key(k);
+        if (renumbered(contacts.i[k]) > renumbered(contacts.j[k])) {
+            scratch_.shear_displacement.back() = -1.0 * scratch_.shear_displacement.back();
+            auto& load = scratch_.load.back();
+            load = {-1.0 * load.force, load.torque_j, load.torque_i};
         }
-        std::sort(slot.begin(), slot.end(), [&](std::size_t x, std::size_t y) { return key[x] < key[y]; });
-        scratch_.clear();
-        for (std::size_t k : slot) {
-            const bool swapped = new_of_old[std::size_t(contacts.i[k])] > new_of_old[std::size_t(contacts.j[k])];
-            scratch_.push_back_copy(contacts, k);
-            scratch_.i.back() = key[k].first, scratch_.j.back() = key[k].second;
-            if (swapped) {
-                scratch_.shear_displacement.back() = -1.0 * scratch_.shear_displacement.back();
-                auto& load = scratch_.load.back();
-                load = {-1.0 * load.force, load.torque_j, load.torque_i};
-            }
-        }
-        std::swap(contacts, scratch_);
     }
+    std::swap(contacts, scratch_);
     // Wall pairs: the particle's new index, sorted by (particle, primitive) again; nothing changes side.
-    {
-        const std::size_t m = wall_contacts.size();
-        std::vector<std::size_t> slot(m);
-        for (std::size_t k = 0; k < m; ++k) slot[k] = k;
-        auto key = [&](std::size_t k) { return std::pair{new_of_old[std::size_t(wall_contacts.i[k])], wall_contacts.j[k]}; };
-        std::sort(slot.begin(), slot.end(), [&](std::size_t x, std::size_t y) { return key(x) < key(y); });
-        wall_scratch_.clear();
-        for (std::size_t k : slot) {
-            wall_scratch_.push_back_copy(wall_contacts, k);
-            wall_scratch_.i.back() = new_of_old[std::size_t(wall_contacts.i[k])];
-        }
-        std::swap(wall_contacts, wall_scratch_);
+    auto wall_key = [&](std::size_t slot) { return std::pair{renumbered(wall_contacts.i[slot]), wall_contacts.j[slot]}; };
+    wall_scratch_.clear();
+    for (std::size_t k : slots_sorted_by(wall_contacts.size(), wall_key)) {
+        wall_scratch_.push_back_copy(wall_contacts, k);
+        wall_scratch_.i.back() = renumbered(wall_contacts.i[k]);
     }
+    std::swap(wall_contacts, wall_scratch_);
     for (auto& e : broken_bonds) {
-        const Index a = new_of_old[std::size_t(e.i)], b = new_of_old[std::size_t(e.j)];
+        const Index a = renumbered(e.i), b = renumbered(e.j);
         e.i = std::min(a, b), e.j = std::max(a, b);
     }
     // Per-slot scratch of the step: all zero between steps (collect_breakage_events clears what it reads).
@@ -718,15 +713,13 @@ void World<D>::reorder_particles(const std::vector<Index>& order) {
     break_normal_force_.assign(contacts.size(), 0);
     break_shear_force_.assign(contacts.size(), 0);
     if (adjacency_start_.size() == std::size_t(n) + 1) rebuild_adjacency();
-    new_index_of_old_ = std::move(new_of_old);
+    new_index_of_old_ = std::move(*inverse);
     ++renumber_count_;
 }
 
 template <int D>
 std::vector<Index> World<D>::index_of_id() const {
-    std::vector<Index> index(particles.id.size());
-    for (Index k = 0; k < particles.size(); ++k) index[std::size_t(particles.id[std::size_t(k)])] = k;
-    return index;
+    return *inverse_permutation(particles.id);  // a permutation: add_particle, reorder_particles, checkpoint load
 }
 
 template <int D>

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "core/permutation.hpp"
 #include "engine/world.hpp"
 #include "scenario/experiment.hpp"
 
@@ -120,15 +121,7 @@ struct CheckpointAccess {
         in.array(p.rotation_locked, "rotation locks", un), in.array(p.prescribed_velocity, "prescribed velocities", un);
         in.array(p.force, "forces", un), in.array(p.torque, "torques", un);
         in.array(p.initial_position, "initial positions", un), in.array(p.id, "particle numbers", un);
-        {
-            std::vector<char> seen(un, 0);
-            for (Index k = 0; k < n; ++k) {
-                const Index id = p.id[std::size_t(k)];
-                if (id < 0 || id >= n || seen[std::size_t(id)])
-                    in.fail(fmt::format("particle {} has the input number {}, out of range or given twice", k, id));
-                seen[std::size_t(id)] = 1;
-            }
-        }
+        if (!inverse_permutation(p.id)) in.fail("the particle numbers are not each of 0..n-1 once");
         w.renumber_count_ = long(in.value<std::int64_t>());
         w.last_renumber_step_ = long(in.value<std::int64_t>());
         if (w.renumber_count_ < 0 || w.last_renumber_step_ < 0 || w.last_renumber_step_ > w.step_)

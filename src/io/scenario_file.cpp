@@ -335,9 +335,9 @@ void apply_includes(toml::table& root, const std::string& file_name, int depth) 
 
 const std::vector<std::string> kScenarioTypes = {"free", "compression", "tension", "brazilian", "cutting"};
 
-/// [specimen]: generate a dense random packing, or import one from CSV, and bond it.
+/// [specimen]: generate a dense random packing, or import one from CSV, and bond it. True for a CSV file.
 template <int D>
-void read_specimen(TableReader& root, World<D>& w, Scenario& sc, const std::function<Index(TableReader&, const std::string&)>& material_by_name);
+bool read_specimen(TableReader& root, World<D>& w, Scenario& sc, const std::function<Index(TableReader&, const std::string&)>& material_by_name);
 
 /// [scenario]: the experiment that drives the run.
 template <int D>
@@ -540,7 +540,7 @@ std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
 
     // [specimen], then [[particles]] (listed by hand; required when there is no specimen)
     const bool has_specimen = root.has("specimen");
-    if (has_specimen) read_specimen<D>(root, w, sc, material_by_name);
+    const bool specimen_file = has_specimen && read_specimen<D>(root, w, sc, material_by_name);
     for (const toml::table* t : tables(root, "particles", !has_specimen)) {
         TableReader pr(*t, fmt::format("particles[{}]", w.particles.size()), file);
         ParticleSpec<D> spec;
@@ -647,9 +647,6 @@ std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
         TableReader b(*bn->as_table(), "bonding", file);
         if (b.has("gap_tolerance")) sc.bonds_installed += w.bond_touching_pairs(b.number("gap_tolerance", non_negative("m")));
         if (const toml::node* pn = b.node("pairs")) {
-            // The pairs name particles by their input number (particles.id): a specimen file has been
-            // renumbered for locality when it was read.
-            const std::vector<Index> index_of_id = w.index_of_id();
             const toml::array* a = pn->as_array();
             if (!a) b.fail("pairs", "must be an array of particle index pairs [[i, j], ...]");
             for (auto& e : *a) {
@@ -659,7 +656,7 @@ std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
                 const long i = long(*(*q)[0].value<int64_t>()), j = long(*(*q)[1].value<int64_t>());
                 if (i < 0 || j < 0 || i >= w.particles.size() || j >= w.particles.size() || i == j)
                     b.fail("pairs", fmt::format("[{}, {}]: indices must be distinct and in [0, {}]", i, j, w.particles.size() - 1));
-                w.add_bond(index_of_id[std::size_t(i)], index_of_id[std::size_t(j)]);
+                w.add_bond(Index(i), Index(j));
                 ++sc.bonds_installed;
             }
         }
@@ -676,7 +673,7 @@ std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
             }
             const long default_seed = sc.specimen.is_object() ? sc.specimen.value("seed", 1L) : 1L;
             spread.seed = std::uint64_t(b.integer("strength_seed", 0, std::numeric_limits<long>::max(), default_seed));
-            const BondStrengthStats st = apply_bond_strength_spread(w.contacts, w.particles.id, spread);
+            const BondStrengthStats st = apply_bond_strength_spread(w.contacts, spread);
             if (st.bonds == 0)
                 w.notices.push_back(fmt::format("warning: {}: bonding.strength_distribution = \"{}\": there are no bonds "
                                                 "to give strengths to", file, distribution));
@@ -696,11 +693,16 @@ std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
         }
         b.finish();
     }
+    // A file's order is whatever wrote it: number the particles along the space-filling curve for locality (a
+    // generated specimen already is). Last, once everything that names particles by their input number has
+    // been read ([bonding] pairs, the bond strengths' draw); from here on particles.id keeps those numbers.
+    if (specimen_file && w.settings.renumber_interval > 0 && w.renumber_along_curve())
+        sc.specimen["renumbered"] = "along the Z-order curve for locality; the outputs keep the file's row numbers";
     return world;
 }
 
 template <int D>
-void read_specimen(TableReader& root, World<D>& w, Scenario& sc,
+bool read_specimen(TableReader& root, World<D>& w, Scenario& sc,
                    const std::function<Index(TableReader&, const std::string&)>& material_by_name) {
     const toml::node* n = root.node("specimen");
     if (!n->is_table()) root.fail("specimen", "must be a table [specimen]");
@@ -711,7 +713,8 @@ void read_specimen(TableReader& root, World<D>& w, Scenario& sc,
     std::vector<std::uint8_t> fixed;
     std::vector<Index> materials_of;
     real domain_volume = 0;  // the generated packing's domain (0: imported)
-    if (r.has("file")) {
+    const bool from_file = r.has("file");
+    if (from_file) {
         std::string path = r.string("file");
         if (!path.empty() && path[0] != '/' && !root.file().empty())
             path = (std::filesystem::path(root.file()).parent_path() / path).string();
@@ -843,10 +846,6 @@ void read_specimen(TableReader& root, World<D>& w, Scenario& sc,
         ps.constraint = fixed[k] ? Constraint::Fixed : Constraint::Free;
         w.add_particle(ps);
     }
-    // A file's order is whatever wrote it: number the particles along the space-filling curve for locality
-    // (a generated specimen already is). The outputs keep the file's numbers (particles.id).
-    if (r.has("file") && w.settings.renumber_interval > 0 && w.renumber_along_curve())
-        sc.specimen["renumbered"] = "along the Z-order curve for locality; the outputs keep the file's row numbers";
     real r_min = radii[0];
     for (real x : radii) r_min = std::min(r_min, x);
     const real tolerance = r.number("gap_tolerance", non_negative("m"), 0.01 * r_min);
@@ -866,6 +865,7 @@ void read_specimen(TableReader& root, World<D>& w, Scenario& sc,
     }
     sc.specimen["residual_mean_stress"] = w.pair_mean_stress(volume);
     r.finish();
+    return from_file;
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 
 #include "analysis/fragments.hpp"
 #include "core/error.hpp"
+#include "core/permutation.hpp"
 
 namespace rockdem {
 
@@ -147,15 +148,6 @@ void particle_points(const World<D>& world, const std::vector<Index>& index_of_i
     for (Index i : index_of_id) push3<D>(piece.points, world.particles.position[std::size_t(i)]);
 }
 
-/// values (per particle index) in the order of the input numbers.
-template <typename T>
-std::vector<T> in_id_order(const std::vector<T>& values, const std::vector<Index>& index_of_id) {
-    std::vector<T> out;
-    out.reserve(index_of_id.size());
-    for (Index i : index_of_id) out.push_back(values[std::size_t(i)]);
-    return out;
-}
-
 /// Per particle: the number of its bonds that have broken.
 template <int D>
 std::vector<std::int32_t> broken_bonds_per_particle(const World<D>& world) {
@@ -209,14 +201,14 @@ void write_particles_vtu(const std::string& path, const World<D>& world) {
     const std::vector<std::int32_t> fragment(f.fragment_of.begin(), f.fragment_of.end());
     const std::vector<std::int32_t> material(p.material.begin(), p.material.end());
 
-    data_array(piece.point_data, "radius", 1, in_id_order(p.radius, order));
+    data_array(piece.point_data, "radius", 1, permuted(p.radius, order));
     data_array(piece.point_data, "velocity", 3, velocity);
     data_array(piece.point_data, "displacement", 3, displacement);
     data_array(piece.point_data, "angular_velocity", 3, spin);
-    data_array(piece.point_data, "intact_bonds", 1, in_id_order(intact, order));
-    data_array(piece.point_data, "broken_bonds", 1, in_id_order(broken_bonds_per_particle(world), order));
-    data_array(piece.point_data, "fragment", 1, in_id_order(fragment, order));
-    data_array(piece.point_data, "material", 1, in_id_order(material, order));
+    data_array(piece.point_data, "intact_bonds", 1, permuted(intact, order));
+    data_array(piece.point_data, "broken_bonds", 1, permuted(broken_bonds_per_particle(world), order));
+    data_array(piece.point_data, "fragment", 1, permuted(fragment, order));
+    data_array(piece.point_data, "material", 1, permuted(material, order));
     piece.write(path, world.time());
 }
 

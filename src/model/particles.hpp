@@ -9,6 +9,7 @@
 #include <numbers>
 #include <vector>
 
+#include "core/permutation.hpp"
 #include "core/vec.hpp"
 
 namespace rockdem {
@@ -44,20 +45,9 @@ struct ParticleStore {
 
     /// Reorder every array: the particle at index order[k] moves to index k (order: a permutation).
     void reorder(const std::vector<Index>& order) {
-        reorder_array(position, order), reorder_array(velocity, order), reorder_array(angular_velocity, order);
-        reorder_array(orientation, order), reorder_array(radius, order), reorder_array(mass, order);
-        reorder_array(inertia, order), reorder_array(material, order), reorder_array(constraint, order);
-        reorder_array(rotation_locked, order), reorder_array(prescribed_velocity, order);
-        reorder_array(force, order), reorder_array(torque, order), reorder_array(initial_position, order);
-        reorder_array(id, order);
-    }
-
-    /// a[k] <- a[order[k]] for every k.
-    template <typename T>
-    static void reorder_array(std::vector<T>& a, const std::vector<Index>& order) {
-        std::vector<T> moved(a.size());
-        for (std::size_t k = 0; k < a.size(); ++k) moved[k] = a[std::size_t(order[k])];
-        a.swap(moved);
+        auto apply = [&](auto&... arrays) { ((arrays = permuted(arrays, order)), ...); };
+        apply(position, velocity, angular_velocity, orientation, radius, mass, inertia, material, constraint,
+              rotation_locked, prescribed_velocity, force, torque, initial_position, id);
     }
 };
 

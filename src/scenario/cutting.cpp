@@ -12,6 +12,7 @@
 #include "analysis/analytical.hpp"
 #include "analysis/fragments.hpp"
 #include "core/error.hpp"
+#include "core/permutation.hpp"
 #include "scenario/pictures.hpp"
 
 namespace rockdem {
@@ -347,10 +348,9 @@ void CuttingTest<D>::before_step(World<D>&) {}
 
 template <int D>
 void CuttingTest<D>::renumber(const std::vector<Index>& new_index_of_old) {
-    std::vector<Index> order(new_index_of_old.size());  // order[new] = old
-    for (std::size_t old = 0; old < order.size(); ++old) order[std::size_t(new_index_of_old[old])] = Index(old);
-    ParticleStore<D>::reorder_array(support_, order);
-    ParticleStore<D>::reorder_array(detached_at_, order);
+    const std::vector<Index> order = *inverse_permutation(new_index_of_old);  // order[new] = old
+    support_ = permuted(support_, order);
+    detached_at_ = permuted(detached_at_, order);
 }
 
 template <int D>

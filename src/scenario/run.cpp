@@ -61,9 +61,6 @@ public:
         floor_ = real(p.size()) * 0.5 * stiffness_ * (0.01 * r_min) * (0.01 * r_min);
     }
 
-    /// The particles moving at a prescribed velocity, found again after a restart or a renumbering.
-    void refresh_indices(const World<D>& w) { find_kinematic(w); }
-
     /// The state at the start of a run (not of a restart: that comes from the checkpoint).
     void start(const World<D>& w, RunLoopState& loop) const {
         loop.initial_energy = w.elastic_energy() + free_kinetic_energy(w);
@@ -110,12 +107,13 @@ public:
         if (step <= kEarlySteps) loop.kinetic_early_max = std::max(loop.kinetic_early_max, ke);
     }
 
-private:
+    /// The particles moving at a prescribed velocity; found again after a restart or a renumbering.
     void find_kinematic(const World<D>& w) {
         kinematic_.clear();
         for (Index i = 0; i < w.particles.size(); ++i)
             if (w.particles.constraint[i] == Constraint::PrescribedVelocity) kinematic_.push_back(i);
     }
+private:
     static real free_kinetic_energy(const World<D>& w) {
         const auto& p = w.particles;
         real e = 0;
@@ -202,7 +200,7 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
     std::string kept_history;
     if (restarted) {
         loop = read_checkpoint<D>(opt.restart_file, world, experiment, sc.type);
-        monitor.refresh_indices(world);  // the checkpoint's numbering may differ from the scenario's
+        monitor.find_kinematic(world);  // the checkpoint's numbering may differ from the scenario's
         std::string source = dir + "history.csv";
         if (!fs::exists(source)) source = (fs::path(opt.restart_file).parent_path() / "history.csv").string();
         kept_history = history_rows_up_to(source, loop.steps_done);
@@ -260,7 +258,7 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
             if (world.renumber_count() != renumbers_seen) {  // the step renumbered the particles
                 renumbers_seen = world.renumber_count();
                 if (experiment) experiment->renumber(world.renumbering());
-                monitor.refresh_indices(world);
+                monitor.find_kinematic(world);
             }
             if (experiment) experiment->after_step(world);
             for (std::size_t w = 0; w < world.walls.size(); ++w)

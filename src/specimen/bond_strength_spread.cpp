@@ -47,15 +47,13 @@ real bond_strength_factor(const BondStrengthSpread& spread, Index i, Index j) {
 }
 
 template <int D>
-BondStrengthStats apply_bond_strength_spread(ContactList<D>& contacts, const std::vector<Index>& id,
-                                             const BondStrengthSpread& spread) {
+BondStrengthStats apply_bond_strength_spread(ContactList<D>& contacts, const BondStrengthSpread& spread) {
     BondStrengthStats s;
     real sum = 0, sum2 = 0;
     s.min = std::numeric_limits<real>::max(), s.max = 0;
     for (std::size_t k = 0; k < contacts.size(); ++k) {
         if (!contacts.bonded(k)) continue;
-        const Index a = id[std::size_t(contacts.i[k])], b = id[std::size_t(contacts.j[k])];
-        const float f = float(bond_strength_factor(spread, std::min(a, b), std::max(a, b)));
+        const float f = float(bond_strength_factor(spread, contacts.i[k], contacts.j[k]));
         contacts.bond_strength_factor[k] = f;
         ++s.bonds, sum += f, sum2 += real(f) * f;
         s.min = std::min<real>(s.min, f), s.max = std::max<real>(s.max, f);
@@ -75,7 +73,7 @@ const char* bond_strength_spread_name(BondStrengthSpread::Kind kind) {
     return "none";
 }
 
-template BondStrengthStats apply_bond_strength_spread<2>(ContactList<2>&, const std::vector<Index>&, const BondStrengthSpread&);
-template BondStrengthStats apply_bond_strength_spread<3>(ContactList<3>&, const std::vector<Index>&, const BondStrengthSpread&);
+template BondStrengthStats apply_bond_strength_spread<2>(ContactList<2>&, const BondStrengthSpread&);
+template BondStrengthStats apply_bond_strength_spread<3>(ContactList<3>&, const BondStrengthSpread&);
 
 }  // namespace rockdem

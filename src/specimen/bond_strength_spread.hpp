@@ -10,7 +10,6 @@
 
 #include <cstdint>
 #include <string>
-#include <vector>
 
 #include "model/contact_list.hpp"
 
@@ -33,12 +32,10 @@ struct BondStrengthStats {
 /// The factor of bond (i, j): a pure function of the spread, the seed and the pair.
 real bond_strength_factor(const BondStrengthSpread& spread, Index i, Index j);
 
-/// Set bond_strength_factor of every bonded pair of `contacts` (unbonded slots keep 1). `id`: the particles'
-/// input numbers (ParticleStore::id): a bond's factor is that of its two particles' numbers, so that it does
-/// not depend on how the World has numbered them.
+/// Set bond_strength_factor of every bonded pair of `contacts` (unbonded slots keep 1). The scenario reader
+/// applies it before any renumbering, so that (i, j) are the particles' input numbers.
 template <int D>
-BondStrengthStats apply_bond_strength_spread(ContactList<D>& contacts, const std::vector<Index>& id,
-                                             const BondStrengthSpread& spread);
+BondStrengthStats apply_bond_strength_spread(ContactList<D>& contacts, const BondStrengthSpread& spread);
 
 /// "none", "weibull" or "normal".
 const char* bond_strength_spread_name(BondStrengthSpread::Kind kind);

@@ -17,47 +17,14 @@
 #include "io/checkpoint.hpp"
 #include "io/scenario_file.hpp"
 #include "scenario/run.hpp"
+#include "support/small_scenarios.hpp"
 
 namespace rockdem {
 namespace {
 
 namespace fs = std::filesystem;
 
-// A small bonded block of discs cut by a fast tool: contacts with the tool, bond breaks and neighbour
-// rebuilds within a few hundred steps.
-const std::string kCutting2D = R"([simulation]
-dimension = 2
-steps = 700
-output_interval = 40
-
-[scenario]
-type = "cutting"
-depth = 0.005
-speed = 20.0
-start_gap = 1e-5
-fragment_interval = 50
-
-[specimen]
-material = "rock"
-size = [0.02, 0.02]
-radius_min = 0.0006
-radius_max = 0.0009
-count = 190
-seed = 3
-
-[[materials]]
-name = "rock"
-density = 2650.0
-translational_damping = 0.1
-
-[[interactions]]
-materials = ["rock", "rock"]
-normal_stiffness = 2e10
-shear_stiffness = 2e10
-friction_coefficient = 0.5
-bond_tensile_strength = 1e5
-bond_shear_strength = 1e6
-)";
+const std::string& kCutting2D = test::kSmallCut2D;
 
 // A small bonded block of spheres squeezed fast between platens, with weak bonds.
 const std::string kCompression3D = R"([simulation]

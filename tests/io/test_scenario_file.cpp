@@ -203,22 +203,11 @@ TEST(ScenarioFile, SpecimenFileRenumberedPairsNameTheFilesRows) {
                 out << fmt::format("{:.17g},{:.17g},0.00099\n", rows.back()[0], rows.back()[1]);
             }
     }
+    // kValid2D's simulation, material and interaction, with the specimen file instead of its particles.
+    const std::string head = kValid2D.substr(0, kValid2D.find("[[particles]]"));
     auto text = [&](long interval) {
-        return fmt::format(R"([simulation]
-dimension = 2
-steps = 10
-renumber_interval = {}
-
-[[materials]]
-name = "rock"
-density = 2650.0
-
-[[interactions]]
-materials = ["rock", "rock"]
-normal_stiffness = 2e10
-bond_tensile_strength = 1e5
-bond_shear_strength = 1e5
-
+        return edit(head, "output_interval = 5", fmt::format("output_interval = 5\nrenumber_interval = {}", interval)) +
+               fmt::format(R"(
 [specimen]
 material = "rock"
 file = "{}"
@@ -230,7 +219,7 @@ gap_tolerance = 3e-5
 strength_distribution = "weibull"
 weibull_modulus = 3
 )",
-                           interval, path);
+                           path);
     };
     // Bonds by their particles' input numbers, with their strength factors.
     auto bonds_by_id = [](const World<2>& w) {

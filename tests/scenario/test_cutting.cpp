@@ -17,6 +17,7 @@
 #include "scenario/builtin.hpp"
 #include "scenario/cutting.hpp"
 #include "scenario/run.hpp"
+#include "support/small_scenarios.hpp"
 
 namespace rockdem {
 namespace {
@@ -295,33 +296,8 @@ TEST(Cutting3d, ShortWedgeCutTouchesTheRockWithFinitePositiveForces) {
 // The cut's record of which particles are the fixed support follows a renumbering, made in random order
 // after the set-up and along the curve during the run.
 TEST(Cutting2d, SupportFollowsRenumbering) {
-    const std::string text = fmt::format(R"(
-[simulation]
-dimension = 2
-steps = 600
-output_interval = 100
-threads = 1
-renumber_interval = 50
-
-[scenario]
-type = "cutting"
-depth = 0.005
-speed = 20.0
-start_gap = 1e-5
-fragment_interval = 50
-
-{}
-
-[specimen]
-material = "rock"
-size = [0.02, 0.02]
-radius_min = 0.0006
-radius_max = 0.0009
-count = 190
-seed = 3
-)",
-                                         paper_rock_toml());
-    Scenario sc = read_scenario(text, "cut_renumbered.toml");
+    Scenario sc = read_scenario(test::kSmallCut2D, "cut_renumbered.toml",
+                                {"simulation.steps=600", "simulation.threads=1", "simulation.renumber_interval=50"});
     auto& w = *std::get<std::unique_ptr<World<2>>>(sc.world);
     auto& cut = dynamic_cast<CuttingTest<2>&>(*std::get<std::unique_ptr<Experiment<2>>>(sc.experiment));
     const long supported = std::count(cut.support().begin(), cut.support().end(), 1);
