@@ -23,6 +23,12 @@ namespace {
 // does not depend on it (each item is computed and stored independently, in a fixed order).
 [[maybe_unused]] constexpr long kMinParallelItems = 1024;
 
+// Software prefetch distances (no effect on the results): the pair loop fetches the rows of the second particle
+// of the pair this many slots ahead, the gather the load records of the particle this many rows ahead. Their
+// addresses are known early but scattered, which the hardware prefetcher cannot follow.
+constexpr long kPrefetchPairs = 16;
+constexpr Index kPrefetchParticles = 4;
+
 template <int D>
 Spin<D> zero() {
     return Spin<D>{};
@@ -793,6 +799,10 @@ void World<D>::compute_contact_forces() {
 #pragma omp parallel for schedule(static) reduction(+ : breaks) if (count >= kMinParallelItems)
     for (long kk = 0; kk < count; ++kk) {
         const std::size_t k = std::size_t(kk);
+        if (kk + kPrefetchPairs < count) {  // the second particle of a pair further on: its rows lie anywhere
+            const Index ahead = contacts.j[k + kPrefetchPairs];
+            __builtin_prefetch(&x[ahead]), __builtin_prefetch(&v[ahead]), __builtin_prefetch(&w[ahead]);
+        }
         const Index i = contacts.i[k], j = contacts.j[k];
         const Vec<D> d = x[j] - x[i];
         const real distance = norm(d);
@@ -982,6 +992,16 @@ void World<D>::collect_breakage_events() {
 }
 
 template <int D>
+inline void World<D>::prefetch_loads_of(Index p) const {
+    const auto* load = contacts.load.data();
+    for (Index s = adjacency_start_[p]; s < adjacency_start_[p + 1]; ++s) {
+        const char* record = reinterpret_cast<const char*>(load + (adjacency_[s] >> 1));
+        __builtin_prefetch(record);                      // a record may straddle two cache lines
+        __builtin_prefetch(record + sizeof(*load) - 1);
+    }
+}
+
+template <int D>
 inline void World<D>::gather_forces_of(Index p) {
     Vec<D> f{};
     Spin<D> t{};
@@ -1025,6 +1045,7 @@ void World<D>::gather_and_integrate() {
     const bool has_gravity = norm2(gravity) != 0;
 #pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
     for (Index p = 0; p < n; ++p) {
+        if (p + kPrefetchParticles < n) prefetch_loads_of(p + kPrefetchParticles);
         gather_forces_of(p);                                                 // sum the slots per particle
         if (has_gravity) particles.force[p] += particles.mass[p] * gravity;  // body force
         const Vec<D> v_old = particles.velocity[p];

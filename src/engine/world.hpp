@@ -154,6 +154,7 @@ private:
     void collect_breakage_events();
     void gather_forces_per_wall();
     void gather_forces_of(Index p);
+    void prefetch_loads_of(Index p) const;  ///< the load records gather_forces_of(p) will read
     void gather_and_integrate();
     void move_walls();
 
