@@ -697,8 +697,7 @@ void World<D>::reorder_particles(const std::vector<Index>& order) {
         std::tie(scratch_.i.back(), scratch_.j.back()) = pair_key(k);
         if (renumbered(contacts.i[k]) > renumbered(contacts.j[k])) {
             scratch_.shear_displacement.back() = -1.0 * scratch_.shear_displacement.back();
-            auto& load = scratch_.load.back();
-            load = {-1.0 * load.force, load.torque_j, load.torque_i};
+            scratch_.load.back() = scratch_.load.back().swapped();
         }
     }
     std::swap(contacts, scratch_);
@@ -835,7 +834,10 @@ void World<D>::compute_contact_forces() {
                                                               new_state, real(contacts.bond_strength_factor[k]));
         contacts.state[k] = new_state;
         contacts.normal_force[k] = res.normal_force;
-        contacts.load[k] = {res.force_on_i, cross(arm_i, res.force_on_i), cross(arm_j, -res.force_on_i)};
+        if constexpr (D == 2)
+            contacts.load[k] = {res.force_on_i, cross(arm_i, res.force_on_i), cross(arm_j, -res.force_on_i)};
+        else  // both lever arms lie along n: one cross product, and a record of one cache line
+            contacts.load[k] = {res.force_on_i, cross(g.normal, res.force_on_i), r[i] - 0.5 * overlap, r[j] - 0.5 * overlap};
         if (res.broke != BreakMode::None) {
             break_mode_[k] = std::uint8_t(res.broke);
             break_normal_force_[k] = res.normal_force_at_break;
@@ -855,6 +857,7 @@ template <int D>
 void World<D>::compute_wall_contact_forces() {
     // Grows only when the list grew at a rebuild; no allocation in a step otherwise.
     if (wall_touch_.size() < wall_contacts.size()) wall_touch_.resize(wall_contacts.size());
+    if (wall_moment_.size() < wall_contacts.size()) wall_moment_.resize(wall_contacts.size());
     const long count = long(wall_particles_.size());
     // One particle's wall contacts on one thread: the mesh ownership rule and the spring handover read and
     // write several slots of the same particle, never those of another one.
@@ -949,6 +952,7 @@ void World<D>::compute_wall_contacts_of_particle(Index i) {
         const WallTouch& t = wall_touch_[k];
         if (!t.active) {
             wall_contacts.separate(k);
+            wall_moment_[k] = Spin<D>{};
             continue;
         }
         const auto& wall = walls[primitives[wall_contacts.j[k]].wall];
@@ -968,7 +972,11 @@ void World<D>::compute_wall_contacts_of_particle(Index i) {
                                                               wall_contacts.shear_displacement[k], new_state);
         wall_contacts.state[k] = new_state;
         wall_contacts.normal_force[k] = res.normal_force;
-        wall_contacts.load[k] = {res.force_on_i, cross(arm_i, res.force_on_i), cross(point - wall.centre, -res.force_on_i)};
+        if constexpr (D == 2)
+            wall_contacts.load[k] = {res.force_on_i, cross(arm_i, res.force_on_i), 0.0};
+        else
+            wall_contacts.load[k] = {res.force_on_i, cross(g.normal, res.force_on_i), r - 0.5 * overlap, 0.0};
+        wall_moment_[k] = cross(point - wall.centre, -res.force_on_i);  // on the wall, about its reference point
     }
 }
 
@@ -1012,12 +1020,15 @@ inline void World<D>::gather_forces_of(Index p) {
         const std::size_t k = std::size_t(e >> 1);
         const bool as_j = e & 1;
         f += (as_j ? -1.0 : 1.0) * load[k].force;
-        t += as_j ? load[k].torque_j : load[k].torque_i;
+        if constexpr (D == 2)
+            t += as_j ? load[k].torque_j : load[k].torque_i;
+        else
+            t += (as_j ? load[k].arm_j : load[k].arm_i) * load[k].moment;  // T = a (n x F)
     }
     for (Index s = wall_adjacency_start_[p]; s < wall_adjacency_start_[p + 1]; ++s) {
         const std::size_t k = std::size_t(wall_adjacency_[s]);
         f += wall_contacts.load[k].force;
-        t += wall_contacts.load[k].torque_i;
+        t += wall_contacts.load[k].torque_on_i();
     }
     particles.force[p] = f;
     particles.torque[p] = t;
@@ -1029,7 +1040,7 @@ void World<D>::gather_forces_per_wall() {
     for (std::size_t k = 0; k < wall_contacts.size(); ++k) {
         auto& w = walls[primitives[wall_contacts.j[k]].wall];
         w.force -= wall_contacts.load[k].force;
-        w.moment += wall_contacts.load[k].torque_j;
+        w.moment += wall_moment_[k];
     }
     for (auto& w : walls) w.work -= (dot(w.force, w.velocity) + dot(w.moment, w.angular_velocity)) * dt_;
 }

@@ -19,6 +19,38 @@ enum ContactStateBits : std::uint8_t {
     kTouching = 4,  ///< the pair carried a force in the last step (bonded, or in compressive contact)
 };
 
+/// What a slot gives its two particles this step, in one record: the per-particle gather reads the force and
+/// one torque together, from one place (the slots a particle meets as j lie far apart in the list).
+template <int D>
+struct PairLoad;
+
+/// 2D (32 bytes): the two torques about the out-of-plane axis.
+template <>
+struct PairLoad<2> {
+    Vec2 force{};      ///< F = n F_n + F_T acting on i (j receives -F) [N/m]
+    real torque_i{};   ///< (c - x_i) x F [N m/m]
+    real torque_j{};   ///< (c - x_j) x (-F) (a wall pair: 0; the wall's moment is kept apart)
+    real torque_on_i() const { return torque_i; }
+    real torque_on_j() const { return torque_j; }
+    /// The same record with i and j trading places.
+    PairLoad swapped() const { return {-1.0 * force, torque_j, torque_i}; }
+};
+
+/// 3D (64 bytes, one cache line): both torques lie along n x F, because both lever arms lie along n, so the
+/// record keeps n x F once and the two arm lengths: T_i = a_i (n x F), T_j = (-a_j n) x (-F) = a_j (n x F).
+template <>
+struct alignas(64) PairLoad<3> {
+    Vec3 force{};    ///< F = n F_n + F_T acting on i (j receives -F) [N]
+    Vec3 moment{};   ///< n x F [N]
+    real arm_i = 0;  ///< a_i: distance from x_i to the contact point, along n [m]
+    real arm_j = 0;  ///< a_j: distance from x_j to the contact point, along -n [m] (a wall pair: 0)
+    Vec3 torque_on_i() const { return arm_i * moment; }
+    Vec3 torque_on_j() const { return arm_j * moment; }
+    /// The same record with i and j trading places (n and F both change sign: n x F stays).
+    PairLoad swapped() const { return {-1.0 * force, moment, arm_j, arm_i}; }
+};
+static_assert(sizeof(PairLoad<2>) == 32 && sizeof(PairLoad<3>) == 64);
+
 template <int D>
 struct ContactList {
     std::vector<Index> i;                  ///< first particle (i < j for particle pairs)
@@ -31,14 +63,7 @@ struct ContactList {
     std::vector<float> bond_strength_factor;
     std::vector<Vec<D>> shear_displacement;///< u_t, accumulated incrementally in the contact plane [m]
     std::vector<real> normal_force;        ///< F_n, positive in tension [N] (2D: N/m), Eq. (12)
-    /// What a slot gives its two particles this step, in one record: the per-particle gather reads the
-    /// force and one torque together, from one place (one cache line instead of two; the slots a particle
-    /// meets as j lie far apart in the list).
-    struct Load {
-        Vec<D> force{};      ///< F = n F_n + F_T acting on i (j receives -F) [N] (2D: N/m)
-        Spin<D> torque_i{};  ///< (c - x_i) x F [N m]
-        Spin<D> torque_j{};  ///< (c - x_j) x (-F); for a wall, about the wall's reference point
-    };
+    using Load = PairLoad<D>;
     std::vector<Load> load;
 
     std::size_t size() const { return i.size(); }
