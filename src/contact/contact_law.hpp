@@ -46,7 +46,15 @@ inline Vec<D> rotate_into_contact_plane(const Vec<D>& u, const Vec<D>& n) {
         if (along == 0) return Vec<D>{};
         return std::copysign(std::sqrt(len2), along) * t;
     } else {
-        Vec<D> v = u - dot(u, n) * n;
+        // v = u - (u.n) n, lengthened back to |u| by sqrt(|u|^2 / |v|^2) = (1 - e)^(-1/2), e = (u.n)^2 / |u|^2.
+        // u lay in the last step's contact plane and n has turned by a small angle since, so e is tiny (the
+        // angle squared): there the factor is 1 + e/2 + 3e^2/8 to rounding (the next term, 5e^3/16, is below
+        // 1e-18 for e < 1e-6). 1/|u|^2 needs only u, so the processor finds it while the normal is being
+        // computed: a division and a square root fewer on the pair's critical path.
+        const real along_n = dot(u, n);
+        const Vec<D> v = u - along_n * n;
+        const real e = along_n * along_n * (1.0 / len2);
+        if (e < 1e-6) return v * (1.0 + e * (0.5 + 0.375 * e));
         const real v2 = norm2(v);
         if (v2 == 0) return Vec<D>{};
         return v * std::sqrt(len2 / v2);
