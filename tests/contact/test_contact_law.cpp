@@ -3,6 +3,7 @@
 // computed from what a slot keeps (F_n and u_t) instead of in every step.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -50,6 +51,36 @@ TEST(ContactLaw, ThreeDimensionalSpringRotationKeepsLengthAndPlane) {
     const Vec3 r = rotate_into_contact_plane<3>(u, n);
     EXPECT_NEAR(norm(r), norm(u), 1e-15 * norm(u));
     EXPECT_NEAR(dot(r, n), 0.0, 1e-15 * norm(u));
+}
+
+TEST(ContactLaw, ThreeDimensionalSpringRotationSeriesMatchesTheExactFactor) {
+    // A spring in the plane of normal n0, brought into the plane of n turned by an angle a: the series for
+    // small e = (u.n)^2/|u|^2 (below 1e-6: a < 1e-3 rad) and the exact sqrt(|u|^2/|v|^2) above must both keep
+    // |u| and lie in the new plane, and agree with the exact factor to rounding on either side of the switch.
+    std::mt19937_64 gen(7);
+    std::uniform_real_distribution<real> unit(-1.0, 1.0);
+    real worst_length = 0, worst_plane = 0, worst_exact = 0;
+    for (real a : {1e-9, 1e-6, 1e-4, 9.9e-4, 1.01e-3, 1e-2, 0.3}) {
+        for (int trial = 0; trial < 200; ++trial) {
+            Vec3 n0{{unit(gen), unit(gen), unit(gen)}};
+            n0 = n0 / norm(n0);
+            Vec3 t{{unit(gen), unit(gen), unit(gen)}};
+            t = t - dot(t, n0) * n0;
+            t = t / norm(t);
+            const Vec3 u = 2.5e-6 * (std::cos(0.7 * trial) * t + std::sin(0.7 * trial) * cross(n0, t));
+            const Vec3 axis = cross(n0, t);  // turn n0 towards t by a
+            const Vec3 n = std::cos(a) * n0 + std::sin(a) * cross(axis, n0);
+            const Vec3 r = rotate_into_contact_plane<3>(u, n);
+            const Vec3 v = u - dot(u, n) * n;
+            const Vec3 exact = v * std::sqrt(norm2(u) / norm2(v));
+            worst_length = std::max(worst_length, std::abs(norm(r) - norm(u)) / norm(u));
+            worst_plane = std::max(worst_plane, std::abs(dot(r, n)) / norm(u));
+            worst_exact = std::max(worst_exact, norm(r - exact) / norm(u));
+        }
+    }
+    EXPECT_LT(worst_length, 1e-15);
+    EXPECT_LT(worst_plane, 1e-15);
+    EXPECT_LT(worst_exact, 1e-15);
 }
 
 TEST(ContactLaw, SpringEnergyFromTheSlotState) {
