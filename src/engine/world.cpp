@@ -835,9 +835,9 @@ void World<D>::compute_contact_forces() {
         contacts.state[k] = new_state;
         contacts.normal_force[k] = res.normal_force;
         if constexpr (D == 2)
-            contacts.load[k] = {res.force_on_i, cross(arm_i, res.force_on_i), cross(arm_j, -res.force_on_i)};
+            contacts.load[k] = {res.force_on_i, {cross(arm_i, res.force_on_i), cross(arm_j, -res.force_on_i)}};
         else  // both lever arms lie along n: one cross product, and a record of one cache line
-            contacts.load[k] = {res.force_on_i, cross(g.normal, res.force_on_i), r[i] - 0.5 * overlap, r[j] - 0.5 * overlap};
+            contacts.load[k] = {res.force_on_i, cross(g.normal, res.force_on_i), {r[i] - 0.5 * overlap, r[j] - 0.5 * overlap}};
         if (res.broke != BreakMode::None) {
             break_mode_[k] = std::uint8_t(res.broke);
             break_normal_force_[k] = res.normal_force_at_break;
@@ -973,9 +973,9 @@ void World<D>::compute_wall_contacts_of_particle(Index i) {
         wall_contacts.state[k] = new_state;
         wall_contacts.normal_force[k] = res.normal_force;
         if constexpr (D == 2)
-            wall_contacts.load[k] = {res.force_on_i, cross(arm_i, res.force_on_i), 0.0};
+            wall_contacts.load[k] = {res.force_on_i, {cross(arm_i, res.force_on_i), 0.0}};
         else
-            wall_contacts.load[k] = {res.force_on_i, cross(g.normal, res.force_on_i), r - 0.5 * overlap, 0.0};
+            wall_contacts.load[k] = {res.force_on_i, cross(g.normal, res.force_on_i), {r - 0.5 * overlap, 0.0}};
         wall_moment_[k] = cross(point - wall.centre, -res.force_on_i);  // on the wall, about its reference point
     }
 }
@@ -1014,16 +1014,19 @@ inline void World<D>::gather_forces_of(Index p) {
     Vec<D> f{};
     Spin<D> t{};
     const auto* load = contacts.load.data();
-    // Branch-free (which side of a pair p is on alternates unpredictably): f + (-1) F is bit for bit f - F.
+    // Branch-free: which side of a pair p is on alternates unpredictably, and the compiler turns a conditional
+    // expression into a branch. So the side indexes a table (f + (-1) F is bit for bit f - F) and the record's
+    // two torques (2D) or two arm lengths (3D).
+    static constexpr real kSign[2] = {1.0, -1.0};
     for (Index s = adjacency_start_[p]; s < adjacency_start_[p + 1]; ++s) {
         const Index e = adjacency_[s];
         const std::size_t k = std::size_t(e >> 1);
-        const bool as_j = e & 1;
-        f += (as_j ? -1.0 : 1.0) * load[k].force;
+        const int side = e & 1;  // 0: p is i, 1: p is j
+        f += kSign[side] * load[k].force;
         if constexpr (D == 2)
-            t += as_j ? load[k].torque_j : load[k].torque_i;
+            t += load[k].torque[side];
         else
-            t += (as_j ? load[k].arm_j : load[k].arm_i) * load[k].moment;  // T = a (n x F)
+            t += load[k].arm[side] * load[k].moment;  // T = a (n x F)
     }
     for (Index s = wall_adjacency_start_[p]; s < wall_adjacency_start_[p + 1]; ++s) {
         const std::size_t k = std::size_t(wall_adjacency_[s]);

@@ -27,27 +27,25 @@ struct PairLoad;
 /// 2D (32 bytes): the two torques about the out-of-plane axis.
 template <>
 struct PairLoad<2> {
-    Vec2 force{};      ///< F = n F_n + F_T acting on i (j receives -F) [N/m]
-    real torque_i{};   ///< (c - x_i) x F [N m/m]
-    real torque_j{};   ///< (c - x_j) x (-F) (a wall pair: 0; the wall's moment is kept apart)
-    real torque_on_i() const { return torque_i; }
-    real torque_on_j() const { return torque_j; }
+    Vec2 force{};          ///< F = n F_n + F_T acting on i (j receives -F) [N/m]
+    real torque[2] = {};   ///< on i, (c - x_i) x F, and on j, (c - x_j) x (-F) [N m/m] (a wall pair: 0 on j)
+    real torque_on_i() const { return torque[0]; }
+    real torque_on_j() const { return torque[1]; }
     /// The same record with i and j trading places.
-    PairLoad swapped() const { return {-1.0 * force, torque_j, torque_i}; }
+    PairLoad swapped() const { return {-1.0 * force, {torque[1], torque[0]}}; }
 };
 
 /// 3D (64 bytes, one cache line): both torques lie along n x F, because both lever arms lie along n, so the
 /// record keeps n x F once and the two arm lengths: T_i = a_i (n x F), T_j = (-a_j n) x (-F) = a_j (n x F).
 template <>
 struct alignas(64) PairLoad<3> {
-    Vec3 force{};    ///< F = n F_n + F_T acting on i (j receives -F) [N]
-    Vec3 moment{};   ///< n x F [N]
-    real arm_i = 0;  ///< a_i: distance from x_i to the contact point, along n [m]
-    real arm_j = 0;  ///< a_j: distance from x_j to the contact point, along -n [m] (a wall pair: 0)
-    Vec3 torque_on_i() const { return arm_i * moment; }
-    Vec3 torque_on_j() const { return arm_j * moment; }
+    Vec3 force{};        ///< F = n F_n + F_T acting on i (j receives -F) [N]
+    Vec3 moment{};       ///< n x F [N]
+    real arm[2] = {};    ///< a_i and a_j: from x_i along n, and from x_j along -n, to the contact point [m] (a wall pair: 0 for j)
+    Vec3 torque_on_i() const { return arm[0] * moment; }
+    Vec3 torque_on_j() const { return arm[1] * moment; }
     /// The same record with i and j trading places (n and F both change sign: n x F stays).
-    PairLoad swapped() const { return {-1.0 * force, moment, arm_j, arm_i}; }
+    PairLoad swapped() const { return {-1.0 * force, moment, {arm[1], arm[0]}}; }
 };
 static_assert(sizeof(PairLoad<2>) == 32 && sizeof(PairLoad<3>) == 64);
 
