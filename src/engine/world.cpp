@@ -1004,8 +1004,8 @@ inline void World<D>::prefetch_loads_of(Index p) const {
     const auto* load = contacts.load.data();
     for (Index s = adjacency_start_[p]; s < adjacency_start_[p + 1]; ++s) {
         const char* record = reinterpret_cast<const char*>(load + (adjacency_[s] >> 1));
-        __builtin_prefetch(record);                      // a record may straddle two cache lines
-        __builtin_prefetch(record + sizeof(*load) - 1);
+        __builtin_prefetch(record);                      // a 2D record (32 B, 8-aligned) may straddle two
+        __builtin_prefetch(record + sizeof(*load) - 1);  // cache lines; a 3D one is one aligned line
     }
 }
 

@@ -203,7 +203,7 @@ private:
         bool active = false;        ///< touching, and the owner of its spot (shared vertices and edges)
     };
     std::vector<WallTouch> wall_touch_;  ///< per wall-contact slot
-    std::vector<Spin<D>> wall_moment_;   ///< per wall-contact slot: its moment on the wall this step (touching slots)
+    std::vector<Spin<D>> wall_moment_;   ///< per wall-contact slot: its moment on the wall about the wall's reference point this step (0 when it carries nothing)
     std::vector<Index> adjacency_fill_;                           ///< rebuild_adjacency's cursor per particle
     std::vector<std::pair<Vec<D>, real>> primitive_bound_;        ///< bounding sphere per primitive (plane: -1)
     mutable std::vector<PairSide> time_step_side_;                ///< critical_time_step's buffers
