@@ -821,7 +821,8 @@ void World<D>::compute_contact_forces() {
         g.normal = d / distance;
         // Contact point: the middle of the overlap (or of the gap of a stretched bond).
         const real overlap = r[i] + r[j] - distance;  // geometric overlap (negative: a gap)
-        const Vec<D> point = x[i] + (r[i] - 0.5 * overlap) * g.normal;
+        const real lever_i = r[i] - 0.5 * overlap, lever_j = r[j] - 0.5 * overlap;  // centres to the point, along n
+        const Vec<D> point = x[i] + lever_i * g.normal;
         const Vec<D> arm_i = point - x[i], arm_j = point - x[j];
         // Relative velocity of j with respect to i at the contact point, over the last step (v^(n-1/2)).
         const Vec<D> relative_velocity = (v[j] + cross(w[j], arm_j)) - (v[i] + cross(w[i], arm_i));
@@ -837,7 +838,7 @@ void World<D>::compute_contact_forces() {
         if constexpr (D == 2)
             contacts.load[k] = {res.force_on_i, {cross(arm_i, res.force_on_i), cross(arm_j, -res.force_on_i)}};
         else  // both lever arms lie along n: one cross product, and a record of one cache line
-            contacts.load[k] = {res.force_on_i, cross(g.normal, res.force_on_i), {r[i] - 0.5 * overlap, r[j] - 0.5 * overlap}};
+            contacts.load[k] = {res.force_on_i, cross(g.normal, res.force_on_i), {lever_i, lever_j}};
         if (res.broke != BreakMode::None) {
             break_mode_[k] = std::uint8_t(res.broke);
             break_normal_force_[k] = res.normal_force_at_break;
@@ -961,7 +962,8 @@ void World<D>::compute_wall_contacts_of_particle(Index i) {
         g.distance = t.distance;
         g.normal = t.normal;
         const real overlap = g.contact_distance - g.distance;
-        const Vec<D> point = x + (r - 0.5 * overlap) * g.normal;
+        const real lever = r - 0.5 * overlap;  // centre to the contact point, along n
+        const Vec<D> point = x + lever * g.normal;
         const Vec<D> arm_i = point - x;
         const Vec<D> wall_velocity = wall.velocity + cross(wall.angular_velocity, point - wall.centre);
         const Vec<D> relative_velocity = wall_velocity - (v + cross(w, arm_i));
@@ -975,7 +977,7 @@ void World<D>::compute_wall_contacts_of_particle(Index i) {
         if constexpr (D == 2)
             wall_contacts.load[k] = {res.force_on_i, {cross(arm_i, res.force_on_i), 0.0}};
         else
-            wall_contacts.load[k] = {res.force_on_i, cross(g.normal, res.force_on_i), {r - 0.5 * overlap, 0.0}};
+            wall_contacts.load[k] = {res.force_on_i, cross(g.normal, res.force_on_i), {lever, 0.0}};
         wall_moment_[k] = cross(point - wall.centre, -res.force_on_i);  // on the wall, about its reference point
     }
 }
@@ -1004,8 +1006,8 @@ inline void World<D>::prefetch_loads_of(Index p) const {
     const auto* load = contacts.load.data();
     for (Index s = adjacency_start_[p]; s < adjacency_start_[p + 1]; ++s) {
         const char* record = reinterpret_cast<const char*>(load + (adjacency_[s] >> 1));
-        __builtin_prefetch(record);                      // a 2D record (32 B, 8-aligned) may straddle two
-        __builtin_prefetch(record + sizeof(*load) - 1);  // cache lines; a 3D one is one aligned line
+        __builtin_prefetch(record);
+        if constexpr (D == 2) __builtin_prefetch(record + sizeof(*load) - 1);  // 32 B, 8-aligned: may straddle two lines
     }
 }
 
@@ -1023,15 +1025,12 @@ inline void World<D>::gather_forces_of(Index p) {
         const std::size_t k = std::size_t(e >> 1);
         const int side = e & 1;  // 0: p is i, 1: p is j
         f += kSign[side] * load[k].force;
-        if constexpr (D == 2)
-            t += load[k].torque[side];
-        else
-            t += load[k].arm[side] * load[k].moment;  // T = a (n x F)
+        t += load[k].torque_on(side);
     }
     for (Index s = wall_adjacency_start_[p]; s < wall_adjacency_start_[p + 1]; ++s) {
         const std::size_t k = std::size_t(wall_adjacency_[s]);
         f += wall_contacts.load[k].force;
-        t += wall_contacts.load[k].torque_on_i();
+        t += wall_contacts.load[k].torque_on(0);
     }
     particles.force[p] = f;
     particles.torque[p] = t;

@@ -29,8 +29,7 @@ template <>
 struct PairLoad<2> {
     Vec2 force{};          ///< F = n F_n + F_T acting on i (j receives -F) [N/m]
     real torque[2] = {};   ///< on i, (c - x_i) x F, and on j, (c - x_j) x (-F) [N m/m] (a wall pair: 0 on j)
-    real torque_on_i() const { return torque[0]; }
-    real torque_on_j() const { return torque[1]; }
+    real torque_on(int side) const { return torque[side]; }  ///< side 0: on i, 1: on j
     /// The same record with i and j trading places.
     PairLoad swapped() const { return {-1.0 * force, {torque[1], torque[0]}}; }
 };
@@ -42,8 +41,7 @@ struct alignas(64) PairLoad<3> {
     Vec3 force{};        ///< F = n F_n + F_T acting on i (j receives -F) [N]
     Vec3 moment{};       ///< n x F [N]
     real arm[2] = {};    ///< a_i and a_j: from x_i along n, and from x_j along -n, to the contact point [m] (a wall pair: 0 for j)
-    Vec3 torque_on_i() const { return arm[0] * moment; }
-    Vec3 torque_on_j() const { return arm[1] * moment; }
+    Vec3 torque_on(int side) const { return arm[side] * moment; }  ///< side 0: on i, 1: on j; T = a (n x F)
     /// The same record with i and j trading places (n and F both change sign: n x F stays).
     PairLoad swapped() const { return {-1.0 * force, moment, {arm[1], arm[0]}}; }
 };

@@ -133,8 +133,8 @@ void renumbering_is_a_relabelling() {
         swapped += sign < 0;
         EXPECT_TRUE(same_bits(b.contacts.shear_displacement[k], Vec<D>(sign * a.contacts.shear_displacement[s])));
         EXPECT_TRUE(same_bits(b.contacts.load[k].force, Vec<D>(sign * a.contacts.load[s].force)));
-        EXPECT_TRUE(same_bits(b.contacts.load[k].torque_on_i(), sign > 0 ? a.contacts.load[s].torque_on_i() : a.contacts.load[s].torque_on_j()));
-        EXPECT_TRUE(same_bits(b.contacts.load[k].torque_on_j(), sign > 0 ? a.contacts.load[s].torque_on_j() : a.contacts.load[s].torque_on_i()));
+        EXPECT_TRUE(same_bits(b.contacts.load[k].torque_on(0), sign > 0 ? a.contacts.load[s].torque_on(0) : a.contacts.load[s].torque_on(1)));
+        EXPECT_TRUE(same_bits(b.contacts.load[k].torque_on(1), sign > 0 ? a.contacts.load[s].torque_on(1) : a.contacts.load[s].torque_on(0)));
     }
     EXPECT_GT(swapped, 0) << "the test must exercise pairs whose ends trade places";
 
