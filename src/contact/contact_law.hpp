@@ -20,52 +20,55 @@ struct ContactGeometry {
     Vec<D> normal;            ///< n, unit vector from i towards j (or towards the wall)
     real distance;            ///< centre distance |x_j - x_i| (wall: centre to surface, signed for planes) [m]
     real contact_distance;    ///< r_i + r_j (wall: r_i) [m]; overlap = contact_distance - distance
-    Vec<D> tangential_increment;  ///< Delta u_t: relative tangential displacement of j w.r.t. i in the last step [m]
+    Tangential<D> tangential_increment;  ///< Delta u_t: relative tangential displacement of j w.r.t. i in the last step [m]
 };
+
+/// The tangent of a 2D pair, t = (-n_y, n_x): n turned a quarter turn anticlockwise, so that n x t = 1.
+inline Vec2 tangent_of(const Vec2& n) { return Vec2{{-n[1], n[0]}}; }
+/// A tangential quantity as a vector of the plane: s t in 2D, the vector itself in 3D.
+inline Vec2 in_contact_plane(real s, const Vec2& n) { return s * tangent_of(n); }
+inline Vec3 in_contact_plane(const Vec3& u, const Vec3&) { return u; }
+/// The tangential part of a vector a: a.t in 2D, a - (a.n) n in 3D.
+inline real tangential_part(const Vec2& a, const Vec2& n) { return dot(a, tangent_of(n)); }
+inline Vec3 tangential_part(const Vec3& a, const Vec3& n) { return a - dot(a, n) * n; }
 
 /// What the law returns for one pair.
 template <int D>
 struct ContactResponse {
     Vec<D> force_on_i{};       ///< F = n F_n + F_T, Eq. (12)
     real normal_force = 0;     ///< F_n, positive in tension
+    Tangential<D> shear_force{};  ///< F_T (2D: along t, so that the torque on i is its lever times this)
     BreakMode broke = BreakMode::None;
     real normal_force_at_break = 0;  ///< trial F_n when the bond broke
     real shear_force_at_break = 0;   ///< trial |F_T| when the bond broke
 };
 
-/// Bring the stored tangential spring into the current contact plane (the pair may have rotated),
-/// keeping its length.
-template <int D>
-inline Vec<D> rotate_into_contact_plane(const Vec<D>& u, const Vec<D>& n) {
+/// Bring the stored tangential spring of a 3D pair into the current contact plane (the pair may have
+/// rotated), keeping its length. A 2D spring needs nothing: it is kept as its length along the tangent t,
+/// which turns with the pair.
+inline Vec3 rotate_into_contact_plane(const Vec3& u, const Vec3& n) {
     const real len2 = norm2(u);
     if (len2 == 0) return u;
-    if constexpr (D == 2) {
-        // The contact "plane" is the line of the tangent t = (-n_y, n_x): u becomes +-|u| t, the sign of u.t.
-        const Vec<D> t{{-n[1], n[0]}};
-        const real along = dot(u, t);
-        if (along == 0) return Vec<D>{};
-        return std::copysign(std::sqrt(len2), along) * t;
-    } else {
-        // v = u - (u.n) n, lengthened back to |u| by sqrt(|u|^2 / |v|^2) = (1 - e)^(-1/2), e = (u.n)^2 / |u|^2.
-        // u lay in the last step's contact plane and n has turned by a small angle since, so e is tiny (the
-        // angle squared): there the factor is 1 + e/2 + 3e^2/8 to rounding (the next term, 5e^3/16, is below
-        // 1e-18 for e < 1e-6). 1/|u|^2 needs only u, so the processor finds it while the normal is being
-        // computed: a division and a square root fewer on the pair's critical path.
-        const real along_n = dot(u, n);
-        const Vec<D> v = u - along_n * n;
-        const real e = along_n * along_n * (1.0 / len2);
-        if (e < 1e-6) return v * (1.0 + e * (0.5 + 0.375 * e));
-        const real v2 = norm2(v);
-        if (v2 == 0) return Vec<D>{};
-        return v * std::sqrt(len2 / v2);
-    }
+    // v = u - (u.n) n, lengthened back to |u| by sqrt(|u|^2 / |v|^2) = (1 - e)^(-1/2), e = (u.n)^2 / |u|^2.
+    // u lay in the last step's contact plane and n has turned by a small angle since, so e is tiny (the
+    // angle squared): there the factor is 1 + e/2 + 3e^2/8 to rounding (the next term, 5e^3/16, is below
+    // 1e-18 for e < 1e-6). 1/|u|^2 needs only u, so the processor finds it while the normal is being
+    // computed: a division and a square root fewer on the pair's critical path.
+    const real along_n = dot(u, n);
+    const Vec3 v = u - along_n * n;
+    const real e = along_n * along_n * (1.0 / len2);
+    if (e < 1e-6) return v * (1.0 + e * (0.5 + 0.375 * e));
+    const real v2 = norm2(v);
+    if (v2 == 0) return Vec3{};
+    return v * std::sqrt(len2 / v2);
 }
+inline real rotate_into_contact_plane(real s, const Vec2&) { return s; }
 
 /// Elastic energy of a pair's springs, from what the slot keeps: F_n^2 / (2 k_n) + k_t |u_t|^2 / 2 (after a
 /// Coulomb slip u_t is the cut-back spring, so this is |F_T|^2 / (2 k_t)). Computed when asked for (an
 /// observable), not in every step.
 template <int D>
-inline real spring_energy(const ContactParams& p, real normal_force, const Vec<D>& shear_displacement) {
+inline real spring_energy(const ContactParams& p, real normal_force, const Tangential<D>& shear_displacement) {
     real e = 0;
     if (p.normal_stiffness > 0) e += 0.5 * normal_force * normal_force / p.normal_stiffness;
     e += 0.5 * p.shear_stiffness * norm2(shear_displacement);
@@ -75,25 +78,26 @@ inline real spring_energy(const ContactParams& p, real normal_force, const Vec<D
 /// Compression-only normal spring with a tangential spring capped by Coulomb friction mu |F_n|
 /// (the unbonded contact). u_t must already hold this step's increment.
 template <int D>
-inline ContactResponse<D> frictional_contact(const ContactParams& p, const ContactGeometry<D>& g, Vec<D>& shear_displacement,
-                                             std::uint8_t& state) {
+inline ContactResponse<D> frictional_contact(const ContactParams& p, const ContactGeometry<D>& g,
+                                             Tangential<D>& shear_displacement, std::uint8_t& state) {
     ContactResponse<D> r;
     const real overlap = g.contact_distance - g.distance;
     if (overlap <= 0) {  // apart: no force, and the tangential spring is released
-        shear_displacement = Vec<D>{};
+        shear_displacement = Tangential<D>{};
         state &= std::uint8_t(~kTouching);
         return r;
     }
     state |= kTouching;
     r.normal_force = -p.normal_stiffness * overlap;  // Eq. (13), compression only
-    Vec<D> shear = p.shear_stiffness * shear_displacement;
+    Tangential<D> shear = p.shear_stiffness * shear_displacement;
     const real limit = p.friction_coefficient * std::abs(r.normal_force);  // Coulomb
     const real shear2 = norm2(shear);
     if (shear2 > limit * limit) {  // sliding: the spring is cut back to the friction limit
         shear = shear * (limit / std::sqrt(shear2));
         shear_displacement = shear / p.shear_stiffness;
     }
-    r.force_on_i = r.normal_force * g.normal + shear;
+    r.shear_force = shear;
+    r.force_on_i = r.normal_force * g.normal + in_contact_plane(shear, g.normal);
     return r;
 }
 
@@ -105,14 +109,14 @@ inline ContactResponse<D> frictional_contact(const ContactParams& p, const Conta
 template <int D>
 [[gnu::always_inline]] inline ContactResponse<D> elastic_brittle_contact(const ContactParams& p,
                                                                          const ContactGeometry<D>& g, real bond_length,
-                                                                         Vec<D>& shear_displacement,
+                                                                         Tangential<D>& shear_displacement,
                                                                          std::uint8_t& state,
                                                                          real strength_factor = 1.0) {
     // Local copies of the pair's history, written back once at the end: through the references the compiler
     // has to store u_t and load it again between the steps below (they might alias p and g), and loading two
     // 8-byte stores as one 16-byte vector misses store-to-load forwarding. Same operations, same bits.
     // Always inlined into the pair loop, so that the response does not go through memory either.
-    Vec<D> u = rotate_into_contact_plane(shear_displacement, g.normal);
+    Tangential<D> u = rotate_into_contact_plane(shear_displacement, g.normal);
     std::uint8_t s = state;
     if (s & kFresh)
         s &= std::uint8_t(~kFresh);
@@ -122,14 +126,15 @@ template <int D>
     ContactResponse<D> r;
     if (s & kBonded) {
         const real normal_force = p.normal_stiffness * (g.distance - bond_length);  // Eq. (13)
-        const Vec<D> shear = p.shear_stiffness * u;                                  // Eq. (13)
+        const Tangential<D> shear = p.shear_stiffness * u;                           // Eq. (13)
         const real shear_limit = strength_factor * p.bond_shear_strength;
         const bool tensile_break = normal_force > strength_factor * p.bond_tensile_strength;  // Eq. (14)
         const bool shear_break = norm2(shear) > shear_limit * shear_limit;                   // Eq. (14): |F_T| > R_t
         if (!tensile_break && !shear_break) {
             s |= kTouching;
             r.normal_force = normal_force;
-            r.force_on_i = normal_force * g.normal + shear;
+            r.shear_force = shear;
+            r.force_on_i = normal_force * g.normal + in_contact_plane(shear, g.normal);
         } else {
             s &= std::uint8_t(~kBonded);
             r = frictional_contact(p, g, u, s);

@@ -63,7 +63,14 @@ constexpr real norm2(const Vec<D>& a) {
 template <int D>
 using Spin = std::conditional_t<D == 2, real, Vec3>;
 
+/// The tangential quantities of a contact (its spring u_t, the spring's increment, the shear force F_T): in 2D
+/// the contact plane is a line, so they are signed lengths along the pair's tangent t = (-n_y, n_x); in 3D,
+/// vectors in the contact plane.
+template <int D>
+using Tangential = std::conditional_t<D == 2, real, Vec3>;
+
 inline real norm(real a) { return std::abs(a); }
+inline real norm2(real a) { return a * a; }
 inline real dot(real a, real b) { return a * b; }
 
 // Cross products. In 2D, a x b of two in-plane vectors is the scalar z-component, and

@@ -208,7 +208,7 @@ long World<D>::bond_touching_pairs(real gap_tolerance) {
             merged.state.back() = kBonded | kFresh;
         }
         merged.bond_length.back() = norm(particles.position[b] - particles.position[a]);
-        merged.shear_displacement.back() = Vec<D>{};
+        merged.shear_displacement.back() = Tangential<D>{};
         ++made;
     }
     if (made == 0) return 0;
@@ -268,7 +268,7 @@ void World<D>::add_bond(Index a, Index b) {
         k = std::min(k, contacts.size() - 1);
     }
     contacts.bond_length[k] = norm(particles.position[b] - particles.position[a]);
-    contacts.shear_displacement[k] = Vec<D>{};
+    contacts.shear_displacement[k] = Tangential<D>{};
     prepared_ = false;
 }
 
@@ -696,7 +696,8 @@ void World<D>::reorder_particles(const std::vector<Index>& order) {
         scratch_.push_back_copy(contacts, k);
         std::tie(scratch_.i.back(), scratch_.j.back()) = pair_key(k);
         if (renumbered(contacts.i[k]) > renumbered(contacts.j[k])) {
-            scratch_.shear_displacement.back() = -1.0 * scratch_.shear_displacement.back();
+            // u_t turns round with i and j; in 2D so does t, and the spring's length along t stays.
+            if constexpr (D == 3) scratch_.shear_displacement.back() = -1.0 * scratch_.shear_displacement.back();
             scratch_.load.back() = scratch_.load.back().swapped();
         }
     }
@@ -789,20 +790,33 @@ bool World<D>::closest_point_on_primitive(Index q, const Vec<D>& x, ClosestPoint
 
 template <int D>
 void World<D>::compute_contact_forces() {
-    const auto& x = particles.position;
-    const auto& v = particles.velocity;
-    const auto& w = particles.angular_velocity;
-    const auto& r = particles.radius;
+    // The arrays through plain pointers, read once: through the vectors the compiler must assume that a
+    // store into one contact array may change another vector's data pointer, and loads them all again for
+    // every pair (a sixth of the loop's instructions). Same operations, same bits.
+    const Vec<D>* const x = particles.position.data();
+    const Vec<D>* const v = particles.velocity.data();
+    const Spin<D>* const w = particles.angular_velocity.data();
+    const real* const r = particles.radius.data();
+    const Index* const first = contacts.i.data();
+    const Index* const second = contacts.j.data();
+    const std::int32_t* const pair = contacts.pair.data();
+    const real* const bond_length = contacts.bond_length.data();
+    const float* const strength_factor = contacts.bond_strength_factor.data();
+    std::uint8_t* const state = contacts.state.data();
+    Tangential<D>* const spring = contacts.shear_displacement.data();
+    real* const normal_force = contacts.normal_force.data();
+    PairLoad<D>* const load = contacts.load.data();
+    const real dt = dt_;
     const long count = long(contacts.size());
     long breaks = 0;
 #pragma omp parallel for schedule(static) reduction(+ : breaks) if (count >= kMinParallelItems)
     for (long kk = 0; kk < count; ++kk) {
         const std::size_t k = std::size_t(kk);
         if (kk + kPrefetchPairs < count) {  // the second particle of a pair further on: its rows lie anywhere
-            const Index ahead = contacts.j[k + kPrefetchPairs];
+            const Index ahead = second[k + kPrefetchPairs];
             __builtin_prefetch(&x[ahead]), __builtin_prefetch(&v[ahead]), __builtin_prefetch(&w[ahead]);
         }
-        const Index i = contacts.i[k], j = contacts.j[k];
+        const Index i = first[k], j = second[k];
         const Vec<D> d = x[j] - x[i];
         const real distance = norm(d);
         ContactGeometry<D> g;
@@ -810,10 +824,9 @@ void World<D>::compute_contact_forces() {
         // A pair bonded while overlapping (a packing denser than its discs allow) keeps its installation
         // distance d0 as the touching distance after the bond breaks, so that the packing's overlaps never
         // turn into pre-stress, bonded or broken.
-        const real bond_length = contacts.bond_length[k];
-        g.contact_distance = bond_length > 0 ? std::min(r[i] + r[j], bond_length) : r[i] + r[j];
-        const std::uint8_t state = contacts.state[k];
-        const bool may_touch = (state & kBonded) || distance < g.contact_distance;
+        const real d0 = bond_length[k];
+        g.contact_distance = d0 > 0 ? std::min(r[i] + r[j], d0) : r[i] + r[j];
+        const bool may_touch = (state[k] & kBonded) || distance < g.contact_distance;
         if (!may_touch || distance == 0) {  // apart and unbonded: no force, no spring
             contacts.separate(k);
             continue;
@@ -822,23 +835,28 @@ void World<D>::compute_contact_forces() {
         // Contact point: the middle of the overlap (or of the gap of a stretched bond).
         const real overlap = r[i] + r[j] - distance;  // geometric overlap (negative: a gap)
         const real lever_i = r[i] - 0.5 * overlap, lever_j = r[j] - 0.5 * overlap;  // centres to the point, along n
-        const Vec<D> point = x[i] + lever_i * g.normal;
-        const Vec<D> arm_i = point - x[i], arm_j = point - x[j];
-        // Relative velocity of j with respect to i at the contact point, over the last step (v^(n-1/2)).
-        const Vec<D> relative_velocity = (v[j] + cross(w[j], arm_j)) - (v[i] + cross(w[i], arm_i));
-        const Vec<D> tangential_velocity = relative_velocity - dot(relative_velocity, g.normal) * g.normal;
-        g.tangential_increment = tangential_velocity * dt_;
+        // Tangential part of the relative velocity of j with respect to i at the contact point, over the last
+        // step (v^(n-1/2)), times dt: the spring's increment.
+        if constexpr (D == 2) {
+            // The arms are a_i n and -a_j n, and w x (a n) = a w t: the spins enter along t as a_i w_i + a_j w_j.
+            const real tangential_velocity = dot(v[j] - v[i], tangent_of(g.normal)) - (lever_i * w[i] + lever_j * w[j]);
+            g.tangential_increment = tangential_velocity * dt;
+        } else {
+            const Vec<D> point = x[i] + lever_i * g.normal;
+            const Vec<D> arm_i = point - x[i], arm_j = point - x[j];
+            const Vec<D> relative_velocity = (v[j] + cross(w[j], arm_j)) - (v[i] + cross(w[i], arm_i));
+            g.tangential_increment = tangential_part(relative_velocity, g.normal) * dt;
+        }
 
-        std::uint8_t new_state = state;
-        const ContactResponse<D> res = elastic_brittle_contact(interactions.by_pair_index(contacts.pair[k]), g,
-                                                              contacts.bond_length[k], contacts.shear_displacement[k],
-                                                              new_state, real(contacts.bond_strength_factor[k]));
-        contacts.state[k] = new_state;
-        contacts.normal_force[k] = res.normal_force;
+        const ContactResponse<D> res = elastic_brittle_contact(interactions.by_pair_index(pair[k]), g, d0, spring[k],
+                                                              state[k], real(strength_factor[k]));
+        normal_force[k] = res.normal_force;
+        // Both lever arms lie along n, so the torques are the lever lengths times n x F: in 2D that is F_T (n x t
+        // = 1), in 3D one cross product (a record of one cache line).
         if constexpr (D == 2)
-            contacts.load[k] = {res.force_on_i, {cross(arm_i, res.force_on_i), cross(arm_j, -res.force_on_i)}};
-        else  // both lever arms lie along n: one cross product, and a record of one cache line
-            contacts.load[k] = {res.force_on_i, cross(g.normal, res.force_on_i), {lever_i, lever_j}};
+            load[k] = {res.force_on_i, {lever_i * res.shear_force, lever_j * res.shear_force}};
+        else
+            load[k] = {res.force_on_i, cross(g.normal, res.force_on_i), {lever_i, lever_j}};
         if (res.broke != BreakMode::None) {
             break_mode_[k] = std::uint8_t(res.broke);
             break_normal_force_[k] = res.normal_force_at_break;
@@ -964,18 +982,20 @@ void World<D>::compute_wall_contacts_of_particle(Index i) {
         const real overlap = g.contact_distance - g.distance;
         const real lever = r - 0.5 * overlap;  // centre to the contact point, along n
         const Vec<D> point = x + lever * g.normal;
-        const Vec<D> arm_i = point - x;
         const Vec<D> wall_velocity = wall.velocity + cross(wall.angular_velocity, point - wall.centre);
-        const Vec<D> relative_velocity = wall_velocity - (v + cross(w, arm_i));
-        const Vec<D> tangential_velocity = relative_velocity - dot(relative_velocity, g.normal) * g.normal;
-        g.tangential_increment = tangential_velocity * dt_;
+        if constexpr (D == 2) {  // as for a particle pair: the arm is a n, and w x (a n) = a w t
+            g.tangential_increment = (dot(wall_velocity - v, tangent_of(g.normal)) - lever * w) * dt_;
+        } else {
+            const Vec<D> relative_velocity = wall_velocity - (v + cross(w, point - x));
+            g.tangential_increment = tangential_part(relative_velocity, g.normal) * dt_;
+        }
         std::uint8_t new_state = wall_contacts.state[k];
         const ContactResponse<D> res = elastic_brittle_contact(interactions.by_pair_index(wall_contacts.pair[k]), g, 0.0,
                                                               wall_contacts.shear_displacement[k], new_state);
         wall_contacts.state[k] = new_state;
         wall_contacts.normal_force[k] = res.normal_force;
         if constexpr (D == 2)
-            wall_contacts.load[k] = {res.force_on_i, {cross(arm_i, res.force_on_i), 0.0}};
+            wall_contacts.load[k] = {res.force_on_i, {lever * res.shear_force, 0.0}};
         else
             wall_contacts.load[k] = {res.force_on_i, cross(g.normal, res.force_on_i), {lever, 0.0}};
         wall_moment_[k] = cross(point - wall.centre, -res.force_on_i);  // on the wall, about its reference point
@@ -1127,7 +1147,7 @@ real World<D>::elastic_energy() const {
     real e = 0;
     for (const ContactList<D>* list : {&contacts, &wall_contacts})
         for (std::size_t k = 0; k < list->size(); ++k)
-            e += spring_energy(interactions.by_pair_index(list->pair[k]), list->normal_force[k], list->shear_displacement[k]);
+            e += spring_energy<D>(interactions.by_pair_index(list->pair[k]), list->normal_force[k], list->shear_displacement[k]);
     return e;
 }
 

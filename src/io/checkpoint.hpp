@@ -33,7 +33,7 @@ template <int D>
 class Experiment;
 
 inline constexpr char kCheckpointMagic[12] = {'R', 'O', 'C', 'K', 'D', 'E', 'M', 'C', 'K', 'P', 'T', '\0'};
-inline constexpr std::uint32_t kCheckpointVersion = 5;  // 2: per-bond strength factors; 3: clearances of the contact list, no stored energy; 4: particle numbers and renumbering state; 5: the 3D load record holds n x F and the two arm lengths
+inline constexpr std::uint32_t kCheckpointVersion = 6;  // 2: per-bond strength factors; 3: clearances of the contact list, no stored energy; 4: particle numbers and renumbering state; 5: the 3D load record holds n x F and the two arm lengths; 6: a 2D tangential spring is one number, its length along t
 
 /// Appends plain values and arrays to a byte buffer.
 class CheckpointWriter {

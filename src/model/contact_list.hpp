@@ -57,7 +57,9 @@ struct ContactList {
     /// The bond's strengths are R_n and R_t of its material pair times this factor (1: the pair's values;
     /// drawn per bond from a spread when the rock is heterogeneous, see bond_strength_spread.hpp).
     std::vector<float> bond_strength_factor;
-    std::vector<Vec<D>> shear_displacement;///< u_t, accumulated incrementally in the contact plane [m]
+    /// u_t, accumulated incrementally in the contact plane [m]. 2D: its signed length along t = (-n_y, n_x),
+    /// which turns with the pair (so that a swap of i and j, turning both u_t and t round, leaves it as it is).
+    std::vector<Tangential<D>> shear_displacement;
     std::vector<real> normal_force;        ///< F_n, positive in tension [N] (2D: N/m), Eq. (12)
     using Load = PairLoad<D>;
     std::vector<Load> load;
@@ -75,7 +77,7 @@ struct ContactList {
     /// its tangential spring and touching/fresh bits are cleared (the bond bit is kept as it is).
     void separate(std::size_t k) {
         state[k] = std::uint8_t(state[k] & ~(kTouching | kFresh));
-        shear_displacement[k] = Vec<D>{};
+        shear_displacement[k] = Tangential<D>{};
         normal_force[k] = 0;
         load[k] = Load{};
     }

@@ -131,7 +131,9 @@ void renumbering_is_a_relabelling() {
         EXPECT_EQ(b.contacts.normal_force[k], a.contacts.normal_force[s]);
         const real sign = id_i < id_j ? 1.0 : -1.0;  // the ends traded places: the spring and force reverse
         swapped += sign < 0;
-        EXPECT_TRUE(same_bits(b.contacts.shear_displacement[k], Vec<D>(sign * a.contacts.shear_displacement[s])));
+        // A 3D spring reverses; a 2D one is its length along t, and t reverses with it: the number stays.
+        const real spring_sign = D == 2 ? 1.0 : sign;
+        EXPECT_TRUE(same_bits(b.contacts.shear_displacement[k], Tangential<D>(spring_sign * a.contacts.shear_displacement[s])));
         EXPECT_TRUE(same_bits(b.contacts.load[k].force, Vec<D>(sign * a.contacts.load[s].force)));
         EXPECT_TRUE(same_bits(b.contacts.load[k].torque_on(0), sign > 0 ? a.contacts.load[s].torque_on(0) : a.contacts.load[s].torque_on(1)));
         EXPECT_TRUE(same_bits(b.contacts.load[k].torque_on(1), sign > 0 ? a.contacts.load[s].torque_on(1) : a.contacts.load[s].torque_on(0)));

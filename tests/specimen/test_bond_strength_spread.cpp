@@ -98,7 +98,7 @@ TEST(BondStrengthSpread, BondBreaksAtExactlyFactorTimesStrength) {
         g.normal = Vec2{{1, 0}};
         g.distance = distance;
         g.contact_distance = d0;
-        Vec2 u{};
+        real u = 0;
         std::uint8_t state = kBonded;
         return elastic_brittle_contact(p, g, d0, u, state, f).broke;
     };
@@ -117,8 +117,8 @@ TEST(BondStrengthSpread, BondBreaksAtExactlyFactorTimesStrength) {
         g.normal = Vec2{{1, 0}};
         g.distance = d0;
         g.contact_distance = d0;
-        g.tangential_increment = Vec2{{0, slip}};
-        Vec2 u{};
+        g.tangential_increment = slip;  // along t = (0, 1)
+        real u = 0;
         std::uint8_t state = kBonded;
         return elastic_brittle_contact(p, g, d0, u, state, f).broke;
     };
