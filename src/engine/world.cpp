@@ -1021,14 +1021,21 @@ void World<D>::collect_breakage_events() {
     }
 }
 
+/// Ask for the cache line holding *p. GCC deletes a loop of __builtin_prefetch alone as a loop without side
+/// effects (it did, for the loop below: no prefetch instruction was left in the gather); an asm statement stays.
+inline void prefetch_line(const void* p) {
+#if defined(__x86_64__) || defined(__i386__)
+    asm volatile("prefetcht0 %0" : : "m"(*static_cast<const char*>(p)));
+#else
+    __builtin_prefetch(p);
+#endif
+}
+
 template <int D>
 inline void World<D>::prefetch_loads_of(Index p) const {
     const auto* load = contacts.load.data();
-    for (Index s = adjacency_start_[p]; s < adjacency_start_[p + 1]; ++s) {
-        const char* record = reinterpret_cast<const char*>(load + (adjacency_[s] >> 1));
-        __builtin_prefetch(record);
-        if constexpr (D == 2) __builtin_prefetch(record + sizeof(*load) - 1);  // 32 B, 8-aligned: may straddle two lines
-    }
+    for (Index s = adjacency_start_[p]; s < adjacency_start_[p + 1]; ++s)
+        prefetch_line(load + (adjacency_[s] >> 1));  // a 3D record is one aligned cache line
 }
 
 template <int D>
@@ -1078,7 +1085,10 @@ void World<D>::gather_and_integrate() {
     const bool has_gravity = norm2(gravity) != 0;
 #pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
     for (Index p = 0; p < n; ++p) {
-        if (p + kPrefetchParticles < n) prefetch_loads_of(p + kPrefetchParticles);
+        // 3D only: its records, one line each, come from all over the list. In 2D, where the records a particle
+        // meets as j are closer and half as large, fetching them ahead made the gather slower (4-12%).
+        if constexpr (D == 3)
+            if (p + kPrefetchParticles < n) prefetch_loads_of(p + kPrefetchParticles);
         gather_forces_of(p);                                                 // sum the slots per particle
         if (has_gravity) particles.force[p] += particles.mass[p] * gravity;  // body force
         const Vec<D> v_old = particles.velocity[p];
