@@ -17,10 +17,10 @@ enum class BreakMode : std::uint8_t { None = 0, Tensile = 1, Shear = 2, TensileA
 /// Geometry of one pair at step n.
 template <int D>
 struct ContactGeometry {
-    Vec<D> normal;            ///< n, unit vector from i towards j (or towards the wall)
-    real distance;            ///< centre distance |x_j - x_i| (wall: centre to surface, signed for planes) [m]
-    real contact_distance;    ///< r_i + r_j (wall: r_i) [m]; overlap = contact_distance - distance
-    Tangential<D> tangential_increment;  ///< Delta u_t: relative tangential displacement of j w.r.t. i in the last step [m]
+    Vec<D> normal{};            ///< n, unit vector from i towards j (or towards the wall)
+    real distance = 0;          ///< centre distance |x_j - x_i| (wall: centre to surface, signed for planes) [m]
+    real contact_distance = 0;  ///< r_i + r_j (wall: r_i) [m]; overlap = contact_distance - distance
+    Tangential<D> tangential_increment{};  ///< Delta u_t: relative tangential displacement of j w.r.t. i in the last step [m]
 };
 
 /// The tangent of a 2D pair, t = (-n_y, n_x): n turned a quarter turn anticlockwise, so that n x t = 1.

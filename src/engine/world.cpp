@@ -819,35 +819,35 @@ void World<D>::compute_contact_forces() {
         const Index i = first[k], j = second[k];
         const Vec<D> d = x[j] - x[i];
         const real distance = norm(d);
-        ContactGeometry<D> g;
-        g.distance = distance;
         // A pair bonded while overlapping (a packing denser than its discs allow) keeps its installation
         // distance d0 as the touching distance after the bond breaks, so that the packing's overlaps never
         // turn into pre-stress, bonded or broken.
         const real d0 = bond_length[k];
-        g.contact_distance = d0 > 0 ? std::min(r[i] + r[j], d0) : r[i] + r[j];
-        const bool may_touch = (state[k] & kBonded) || distance < g.contact_distance;
+        const real contact_distance = d0 > 0 ? std::min(r[i] + r[j], d0) : r[i] + r[j];
+        const bool may_touch = (state[k] & kBonded) || distance < contact_distance;
         if (!may_touch || distance == 0) {  // apart and unbonded: no force, no spring
             contacts.separate(k);
             continue;
         }
-        g.normal = d / distance;
+        const Vec<D> normal = d / distance;
         // Contact point: the middle of the overlap (or of the gap of a stretched bond).
         const real overlap = r[i] + r[j] - distance;  // geometric overlap (negative: a gap)
         const real lever_i = r[i] - 0.5 * overlap, lever_j = r[j] - 0.5 * overlap;  // centres to the point, along n
         // Tangential part of the relative velocity of j with respect to i at the contact point, over the last
         // step (v^(n-1/2)), times dt: the spring's increment.
+        Tangential<D> increment;
         if constexpr (D == 2) {
             // The arms are a_i n and -a_j n, and w x (a n) = a w t: the spins enter along t as a_i w_i + a_j w_j.
-            const real tangential_velocity = dot(v[j] - v[i], tangent_of(g.normal)) - (lever_i * w[i] + lever_j * w[j]);
-            g.tangential_increment = tangential_velocity * dt;
+            const real tangential_velocity = dot(v[j] - v[i], tangent_of(normal)) - (lever_i * w[i] + lever_j * w[j]);
+            increment = tangential_velocity * dt;
         } else {
-            const Vec<D> point = x[i] + lever_i * g.normal;
+            const Vec<D> point = x[i] + lever_i * normal;
             const Vec<D> arm_i = point - x[i], arm_j = point - x[j];
             const Vec<D> relative_velocity = (v[j] + cross(w[j], arm_j)) - (v[i] + cross(w[i], arm_i));
-            g.tangential_increment = tangential_part(relative_velocity, g.normal) * dt;
+            increment = tangential_part(relative_velocity, normal) * dt;
         }
 
+        const ContactGeometry<D> g{normal, distance, contact_distance, increment};
         const ContactResponse<D> res = elastic_brittle_contact(interactions.by_pair_index(pair[k]), g, d0, spring[k],
                                                               state[k], real(strength_factor[k]));
         normal_force[k] = res.normal_force;
@@ -856,7 +856,7 @@ void World<D>::compute_contact_forces() {
         if constexpr (D == 2)
             load[k] = {res.force_on_i, {lever_i * res.shear_force, lever_j * res.shear_force}};
         else
-            load[k] = {res.force_on_i, cross(g.normal, res.force_on_i), {lever_i, lever_j}};
+            load[k] = {res.force_on_i, cross(normal, res.force_on_i), {lever_i, lever_j}};
         if (res.broke != BreakMode::None) {
             break_mode_[k] = std::uint8_t(res.broke);
             break_normal_force_[k] = res.normal_force_at_break;
@@ -975,20 +975,18 @@ void World<D>::compute_wall_contacts_of_particle(Index i) {
             continue;
         }
         const auto& wall = walls[primitives[wall_contacts.j[k]].wall];
-        ContactGeometry<D> g;
-        g.contact_distance = r;
-        g.distance = t.distance;
-        g.normal = t.normal;
-        const real overlap = g.contact_distance - g.distance;
+        const real overlap = r - t.distance;
         const real lever = r - 0.5 * overlap;  // centre to the contact point, along n
-        const Vec<D> point = x + lever * g.normal;
+        const Vec<D> point = x + lever * t.normal;
         const Vec<D> wall_velocity = wall.velocity + cross(wall.angular_velocity, point - wall.centre);
+        Tangential<D> increment;
         if constexpr (D == 2) {  // as for a particle pair: the arm is a n, and w x (a n) = a w t
-            g.tangential_increment = (dot(wall_velocity - v, tangent_of(g.normal)) - lever * w) * dt_;
+            increment = (dot(wall_velocity - v, tangent_of(t.normal)) - lever * w) * dt_;
         } else {
             const Vec<D> relative_velocity = wall_velocity - (v + cross(w, point - x));
-            g.tangential_increment = tangential_part(relative_velocity, g.normal) * dt_;
+            increment = tangential_part(relative_velocity, t.normal) * dt_;
         }
+        const ContactGeometry<D> g{t.normal, t.distance, r, increment};
         std::uint8_t new_state = wall_contacts.state[k];
         const ContactResponse<D> res = elastic_brittle_contact(interactions.by_pair_index(wall_contacts.pair[k]), g, 0.0,
                                                               wall_contacts.shear_displacement[k], new_state);
@@ -1039,31 +1037,6 @@ inline void World<D>::prefetch_loads_of(Index p) const {
 }
 
 template <int D>
-inline void World<D>::gather_forces_of(Index p) {
-    Vec<D> f{};
-    Spin<D> t{};
-    const auto* load = contacts.load.data();
-    // Branch-free: which side of a pair p is on alternates unpredictably, and the compiler turns a conditional
-    // expression into a branch. So the side indexes a table (f + (-1) F is bit for bit f - F) and the record's
-    // two torques (2D) or two arm lengths (3D).
-    static constexpr real kSign[2] = {1.0, -1.0};
-    for (Index s = adjacency_start_[p]; s < adjacency_start_[p + 1]; ++s) {
-        const Index e = adjacency_[s];
-        const std::size_t k = std::size_t(e >> 1);
-        const int side = e & 1;  // 0: p is i, 1: p is j
-        f += kSign[side] * load[k].force;
-        t += load[k].torque_on(side);
-    }
-    for (Index s = wall_adjacency_start_[p]; s < wall_adjacency_start_[p + 1]; ++s) {
-        const std::size_t k = std::size_t(wall_adjacency_[s]);
-        f += wall_contacts.load[k].force;
-        t += wall_contacts.load[k].torque_on(0);
-    }
-    particles.force[p] = f;
-    particles.torque[p] = t;
-}
-
-template <int D>
 void World<D>::gather_forces_per_wall() {
     for (auto& w : walls) w.force = Vec<D>{}, w.moment = Spin<D>{};
     for (std::size_t k = 0; k < wall_contacts.size(); ++k) {
@@ -1083,49 +1056,90 @@ void World<D>::gather_and_integrate() {
     const DampingForm form = settings.damping_form;
     const Vec<D> gravity = settings.gravity;
     const bool has_gravity = norm2(gravity) != 0;
+    // The arrays through plain pointers taken once, as in compute_contact_forces.
+    const Index* const pair_start = adjacency_start_.data();
+    const Index* const pair_entry = adjacency_.data();
+    const Index* const wall_start = wall_adjacency_start_.data();
+    const Index* const wall_entry = wall_adjacency_.data();
+    const PairLoad<D>* const pair_load = contacts.load.data();
+    const PairLoad<D>* const wall_load = wall_contacts.load.data();
+    const Material* const material = materials.data();
+    const std::int32_t* const material_of = particles.material.data();
+    const Constraint* const constraint = particles.constraint.data();
+    const std::uint8_t* const rotation_locked = particles.rotation_locked.data();
+    const Vec<D>* const prescribed_velocity = particles.prescribed_velocity.data();
+    const real* const mass = particles.mass.data();
+    const real* const inertia = particles.inertia.data();
+    const real* const inverse_mass = inverse_mass_.data();
+    const real* const inverse_inertia = inverse_inertia_.data();
+    Vec<D>* const force = particles.force.data();
+    Spin<D>* const torque = particles.torque.data();
+    Vec<D>* const position = particles.position.data();
+    Vec<D>* const velocity = particles.velocity.data();
+    Spin<D>* const angular_velocity = particles.angular_velocity.data();
+    Orientation<D>* const orientation = particles.orientation.data();
+    real* const kinetic_energy_h = kinetic_energy_h_.data();
+    // Branch-free gather: which side of a pair p is on alternates unpredictably, and the compiler turns a
+    // conditional expression into a branch. So the side indexes a table (f + (-1) F is bit for bit f - F) and
+    // the record's two torques (2D) or two arm lengths (3D).
+    static constexpr real kSign[2] = {1.0, -1.0};
 #pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
     for (Index p = 0; p < n; ++p) {
         // 3D only: its records, one line each, come from all over the list. In 2D, where the records a particle
         // meets as j are closer and half as large, fetching them ahead made the gather slower (4-12%).
         if constexpr (D == 3)
             if (p + kPrefetchParticles < n) prefetch_loads_of(p + kPrefetchParticles);
-        gather_forces_of(p);                                                 // sum the slots per particle
-        if (has_gravity) particles.force[p] += particles.mass[p] * gravity;  // body force
-        const Vec<D> v_old = particles.velocity[p];
-        const Spin<D> w_old = particles.angular_velocity[p];
+        // Sum the slots of p in a fixed order: its particle pairs (2k: p is i, 2k + 1: p is j), then its walls.
+        Vec<D> f{};
+        Spin<D> t{};
+        for (Index s = pair_start[p]; s < pair_start[p + 1]; ++s) {
+            const Index e = pair_entry[s];
+            const PairLoad<D>& l = pair_load[e >> 1];
+            const int side = e & 1;
+            f += kSign[side] * l.force;
+            t += l.torque_on(side);
+        }
+        for (Index s = wall_start[p]; s < wall_start[p + 1]; ++s) {
+            const PairLoad<D>& l = wall_load[wall_entry[s]];
+            f += l.force;
+            t += l.torque_on(0);
+        }
+        if (has_gravity) f += mass[p] * gravity;  // body force
+        force[p] = f;
+        torque[p] = t;
+        const Vec<D> v_old = velocity[p];
+        const Spin<D> w_old = angular_velocity[p];
         Vec<D> v_new = v_old;
         Spin<D> w_new = w_old;
-        switch (particles.constraint[p]) {
+        switch (constraint[p]) {
             case Constraint::Fixed:
                 v_new = Vec<D>{}, w_new = Spin<D>{};
                 break;
             case Constraint::PrescribedVelocity:
-                v_new = particles.prescribed_velocity[p];
+                v_new = prescribed_velocity[p];
                 break;
             case Constraint::Free: {
-                const Material& mat = materials[particles.material[p]];
-                const Vec<D>& f = particles.force[p];
+                const Material& mat = material[material_of[p]];
                 const Vec<D> f_damp = damping_force(form, mat.translational_damping, f, v_old);  // Eq. (16)
-                const Vec<D> acceleration = (f + f_damp) * inverse_mass_[p];                      // Eqs. (4), (15)
+                const Vec<D> acceleration = (f + f_damp) * inverse_mass[p];                       // Eqs. (4), (15)
                 v_new = v_old + acceleration * dt;                                                // Eq. (5)
-                if (!particles.rotation_locked[p]) {
-                    const Spin<D>& t = particles.torque[p];
+                if (!rotation_locked[p]) {
                     const Spin<D> t_damp = damping_force(form, mat.rotational_damping, t, w_old);   // Eq. (16)
-                    const Spin<D> angular_acceleration = (t + t_damp) * inverse_inertia_[p];        // Eq. (7)
+                    const Spin<D> angular_acceleration = (t + t_damp) * inverse_inertia[p];         // Eq. (7)
                     w_new = w_old + angular_acceleration * dt;                                      // Eq. (8)
                 }
                 break;
             }
         }
-        particles.velocity[p] = v_new;
-        particles.angular_velocity[p] = w_new;
-        particles.position[p] += v_new * dt;  // Eq. (6)
-        const Spin<D> dtheta = w_new * dt;     // Eq. (9)
+        velocity[p] = v_new;
+        angular_velocity[p] = w_new;
+        position[p] += v_new * dt;          // Eq. (6)
+        const Spin<D> dtheta = w_new * dt;  // Eq. (9)
         if constexpr (D == 2)
-            particles.orientation[p] += dtheta;
+            orientation[p] += dtheta;
         else
-            particles.orientation[p] = rotate_quaternion(particles.orientation[p], dtheta);
-        kinetic_energy_h_[p] = 0.5 * particles.mass[p] * dot(v_old, v_new) + 0.5 * particles.inertia[p] * dot(w_old, w_new);
+            orientation[p] = rotate_quaternion(orientation[p], dtheta);
+        kinetic_energy_h[p] = 0.5 * mass[p] * dot(v_old, v_new) + 0.5 * inertia[p] * dot(w_old, w_new);
     }
 }
 

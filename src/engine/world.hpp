@@ -153,8 +153,7 @@ private:
     void compute_wall_contacts_of_particle(Index p);
     void collect_breakage_events();
     void gather_forces_per_wall();
-    void gather_forces_of(Index p);
-    void prefetch_loads_of(Index p) const;  ///< the load records gather_forces_of(p) will read
+    void prefetch_loads_of(Index p) const;  ///< the load records the gather of p will read (3D)
     void gather_and_integrate();
     void move_walls();
 
