@@ -841,10 +841,10 @@ void World<D>::compute_contact_forces() {
             const real tangential_velocity = dot(v[j] - v[i], tangent_of(normal)) - (lever_i * w[i] + lever_j * w[j]);
             increment = tangential_velocity * dt;
         } else {
-            const Vec<D> point = x[i] + lever_i * normal;
-            const Vec<D> arm_i = point - x[i], arm_j = point - x[j];
-            const Vec<D> relative_velocity = (v[j] + cross(w[j], arm_j)) - (v[i] + cross(w[i], arm_i));
-            increment = tangential_part(relative_velocity, normal) * dt;
+            // The same in 3D: w_i x (a_i n) and w_j x (-a_j n) are (a_i w_i + a_j w_j) x n taken with opposite
+            // signs, one cross product, already in the contact plane.
+            const Vec<D> spin_part = cross(lever_i * w[i] + lever_j * w[j], normal);
+            increment = (tangential_part(v[j] - v[i], normal) - spin_part) * dt;
         }
 
         const ContactGeometry<D> g{normal, distance, contact_distance, increment};
