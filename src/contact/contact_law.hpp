@@ -62,6 +62,7 @@ inline Vec3 rotate_into_contact_plane(const Vec3& u, const Vec3& n) {
     if (v2 == 0) return Vec3{};
     return v * std::sqrt(len2 / v2);
 }
+/// 2D: the spring is its length along t, which turns with the pair; nothing to do.
 inline real rotate_into_contact_plane(real s, const Vec2&) { return s; }
 
 /// Elastic energy of a pair's springs, from what the slot keeps: F_n^2 / (2 k_n) + k_t |u_t|^2 / 2 (after a

@@ -830,7 +830,8 @@ void World<D>::compute_contact_forces() {
             continue;
         }
         const Vec<D> normal = d / distance;
-        // Contact point: the middle of the overlap (or of the gap of a stretched bond).
+        // The contact point, the middle of the overlap (or of the gap of a stretched bond), lies on the line of
+        // centres at x_i + a_i n = x_j - a_j n: the lever lengths a_i, a_j are all the law and the torques need.
         const real overlap = r[i] + r[j] - distance;  // geometric overlap (negative: a gap)
         const real lever_i = r[i] - 0.5 * overlap, lever_j = r[j] - 0.5 * overlap;  // centres to the point, along n
         // Tangential part of the relative velocity of j with respect to i at the contact point, over the last
