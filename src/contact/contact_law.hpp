@@ -31,6 +31,10 @@ inline Vec3 in_contact_plane(const Vec3& u, const Vec3&) { return u; }
 /// The tangential part of a vector a: a.t in 2D, a - (a.n) n in 3D.
 inline real tangential_part(const Vec2& a, const Vec2& n) { return dot(a, tangent_of(n)); }
 inline Vec3 tangential_part(const Vec3& a, const Vec3& n) { return a - dot(a, n) * n; }
+/// W x n for a spin W, as a tangential quantity (it lies in the contact plane): in 2D W x n = W t, so its
+/// length along t is W itself; in 3D the cross product.
+inline real spin_cross_normal(real spin, const Vec2&) { return spin; }
+inline Vec3 spin_cross_normal(const Vec3& spin, const Vec3& n) { return cross(spin, n); }
 
 /// What the law returns for one pair.
 template <int D>

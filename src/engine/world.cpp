@@ -24,7 +24,7 @@ namespace {
 [[maybe_unused]] constexpr long kMinParallelItems = 1024;
 
 // Software prefetch distances (no effect on the results): the pair loop fetches the rows of the second particle
-// of the pair this many slots ahead, the gather the load records of the particle this many rows ahead. Their
+// of the pair this many slots ahead, the 3D gather the load records of the particle this many rows ahead. Their
 // addresses are known early but scattered, which the hardware prefetcher cannot follow.
 constexpr long kPrefetchPairs = 16;
 constexpr Index kPrefetchParticles = 4;
@@ -792,7 +792,7 @@ template <int D>
 void World<D>::compute_contact_forces() {
     // The arrays through plain pointers, read once: through the vectors the compiler must assume that a
     // store into one contact array may change another vector's data pointer, and loads them all again for
-    // every pair (a sixth of the loop's instructions). Same operations, same bits.
+    // every pair (9% of the 2D loop's instructions). Same operations, same bits.
     const Vec<D>* const x = particles.position.data();
     const Vec<D>* const v = particles.velocity.data();
     const Spin<D>* const w = particles.angular_velocity.data();
@@ -834,20 +834,12 @@ void World<D>::compute_contact_forces() {
         // centres at x_i + a_i n = x_j - a_j n: the lever lengths a_i, a_j are all the law and the torques need.
         const real overlap = r[i] + r[j] - distance;  // geometric overlap (negative: a gap)
         const real lever_i = r[i] - 0.5 * overlap, lever_j = r[j] - 0.5 * overlap;  // centres to the point, along n
-        // Tangential part of the relative velocity of j with respect to i at the contact point, over the last
-        // step (v^(n-1/2)), times dt: the spring's increment.
-        Tangential<D> increment;
-        if constexpr (D == 2) {
-            // The arms are a_i n and -a_j n, and w x (a n) = a w t: the spins enter along t as a_i w_i + a_j w_j.
-            const real tangential_velocity = dot(v[j] - v[i], tangent_of(normal)) - (lever_i * w[i] + lever_j * w[j]);
-            increment = tangential_velocity * dt;
-        } else {
-            // The same in 3D: w_i x (a_i n) and w_j x (-a_j n) are (a_i w_i + a_j w_j) x n taken with opposite
-            // signs, one cross product, already in the contact plane.
-            const Vec<D> spin_part = cross(lever_i * w[i] + lever_j * w[j], normal);
-            increment = (tangential_part(v[j] - v[i], normal) - spin_part) * dt;
-        }
-
+        // The spring's increment: the tangential part of the relative velocity of j with respect to i at the
+        // contact point, over the last step (v^(n-1/2)), times dt. The arms are a_i n and -a_j n, so the spins
+        // add w_j x (-a_j n) - w_i x (a_i n) = -(a_i w_i + a_j w_j) x n, already in the contact plane.
+        const Spin<D> lever_spin = lever_i * w[i] + lever_j * w[j];
+        const Tangential<D> increment =
+            (tangential_part(v[j] - v[i], normal) - spin_cross_normal(lever_spin, normal)) * dt;
         const ContactGeometry<D> g{normal, distance, contact_distance, increment};
         const ContactResponse<D> res = elastic_brittle_contact(interactions.by_pair_index(pair[k]), g, d0, spring[k],
                                                               state[k], real(strength_factor[k]));
@@ -982,7 +974,7 @@ void World<D>::compute_wall_contacts_of_particle(Index i) {
         const Vec<D> wall_velocity = wall.velocity + cross(wall.angular_velocity, point - wall.centre);
         Tangential<D> increment;
         if constexpr (D == 2) {  // as for a particle pair: the arm is a n, and w x (a n) = a w t
-            increment = (dot(wall_velocity - v, tangent_of(t.normal)) - lever * w) * dt_;
+            increment = (tangential_part(wall_velocity - v, t.normal) - lever * w) * dt_;
         } else {
             const Vec<D> relative_velocity = wall_velocity - (v + cross(w, point - x));
             increment = tangential_part(relative_velocity, t.normal) * dt_;
