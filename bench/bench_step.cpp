@@ -369,7 +369,8 @@ void print_checksum(int c) {
     std::uint64_t h = 0xcbf29ce484222325ULL;
     hash_bytes(h, w->particles.position), hash_bytes(h, w->particles.velocity);
     hash_bytes(h, w->particles.angular_velocity), hash_bytes(h, w->contacts.shear_displacement);
-    hash_bytes(h, w->contacts.load);
+    hash_bytes(h, w->contacts.normal_force);
+    hash_bytes(h, w->particles.force), hash_bytes(h, w->particles.torque), hash_bytes(h, w->particles.orientation);
     std::printf("%-8s %ld steps: state hash %016llx, elastic energy %.17g, intact bonds %ld\n", g_cases[c].name,
                 w->step_count(), static_cast<unsigned long long>(h), w->elastic_energy(), w->intact_bond_count());
 }
