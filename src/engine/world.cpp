@@ -51,14 +51,21 @@ std::array<real, 4> rotate_quaternion(const std::array<real, 4>& q, const Vec3& 
         const real a = std::sqrt(a2);
         s = std::sin(0.5 * a) / a, c = std::cos(0.5 * a);
     }
-    const std::array<real, 4> r{c, dtheta[0] * s, dtheta[1] * s, dtheta[2] * s};
-    std::array<real, 4> p{r[0] * q[0] - r[1] * q[1] - r[2] * q[2] - r[3] * q[3],
-                          r[0] * q[1] + r[1] * q[0] + r[2] * q[3] - r[3] * q[2],
-                          r[0] * q[2] - r[1] * q[3] + r[2] * q[0] + r[3] * q[1],
-                          r[0] * q[3] + r[1] * q[2] - r[2] * q[1] + r[3] * q[0]};
-    const real scale = 1.5 - 0.5 * (p[0] * p[0] + p[1] * p[1] + p[2] * p[2] + p[3] * p[3]);
-    for (real& v : p) v *= scale;
-    return p;
+    // p = r q as two pairs of lanes, (p0, p1) and (p2, p3): p = ((r0 q + r1 A) + r2 B) + r3 C with A, B, C the
+    // components of q permuted and signed (A = (-q1, q0, -q3, q2), B = (-q2, q3, q0, -q1), C = (-q3, -q2, q1, q0)).
+    // Lane by lane these are the terms of the Hamilton product in its usual order (a - b c is a + b (-c) exactly),
+    // so the bits are those of the scalar formula; written this way the compiler needs no shuffles of its own.
+    using Pair = double __attribute__((vector_size(16)));
+    using Mask = long __attribute__((vector_size(16)));
+    const Pair q01 = {q[0], q[1]}, q23 = {q[2], q[3]};
+    const Pair q10 = __builtin_shuffle(q01, Mask{1, 0}), q32 = __builtin_shuffle(q23, Mask{1, 0});
+    const Pair minus_first = {-1.0, 1.0}, minus_second = {1.0, -1.0};
+    const real r0 = c, r1 = dtheta[0] * s, r2 = dtheta[1] * s, r3 = dtheta[2] * s;
+    const Pair p01 = ((r0 * q01 + r1 * (q10 * minus_first)) + r2 * (q23 * minus_first)) + r3 * (-q32);
+    const Pair p23 = ((r0 * q23 + r1 * (q32 * minus_first)) + r2 * (q01 * minus_second)) + r3 * q10;
+    const real scale = 1.5 - 0.5 * (p01[0] * p01[0] + p01[1] * p01[1] + p23[0] * p23[0] + p23[1] * p23[1]);
+    const Pair a = p01 * scale, b = p23 * scale;
+    return {a[0], a[1], b[0], b[1]};
 }
 
 /// The slot numbers 0..m-1 sorted by key(slot) (unique keys: a contact list's (i, j)).
