@@ -18,6 +18,21 @@ enum class DampingForm : std::uint8_t {
 /// the same bits as -alpha |F| (v > 0 ? 1 : -1) with magnitude = alpha |F|.
 inline real opposing(real magnitude, real v) { return v != 0 ? -std::copysign(magnitude, v) : 0.0; }
 
+/// opposing() on two components at once, as bit operations on a pair of lanes: alpha |F_k| with the sign opposite
+/// to v_k's, and +0 where v_k == 0. The same bits as the scalar rule, without the compare-and-branch per component
+/// that the compiler makes of it.
+inline void opposing_two(real alpha, const real force[2], const real velocity[2], real out[2]) {
+    using Lanes = double __attribute__((vector_size(16)));
+    using Bits = long __attribute__((vector_size(16)));
+    constexpr long kSign = static_cast<long>(0x8000000000000000ULL);
+    const Bits sign = {kSign, kSign};
+    const Lanes f = {force[0], force[1]}, v = {velocity[0], velocity[1]};
+    const Lanes magnitude = alpha * (Lanes)((Bits)f & ~sign);                     // alpha |F_k|
+    const Bits opposite = ((Bits)magnitude & ~sign) | (((Bits)v & sign) ^ sign);  // -copysign(magnitude, v_k)
+    const Lanes d = (Lanes)(opposite & (Bits)(v != 0));                           // +0 where v_k == 0
+    out[0] = d[0], out[1] = d[1];
+}
+
 /// Eq. (16) for a force (or a torque) F and the current velocity v (or angular velocity).
 template <int D>
 inline Vec<D> damping_force(DampingForm form, real alpha, const Vec<D>& force, const Vec<D>& velocity) {
@@ -28,7 +43,8 @@ inline Vec<D> damping_force(DampingForm form, real alpha, const Vec<D>& force, c
         return velocity * (-alpha * norm(force) / speed);  // Eq. (16)
     }
     Vec<D> d{};
-    for (int k = 0; k < D; ++k) d[k] = opposing(alpha * std::abs(force[k]), velocity[k]);
+    opposing_two(alpha, &force.c[0], &velocity.c[0], &d.c[0]);
+    for (int k = 2; k < D; ++k) d[k] = opposing(alpha * std::abs(force[k]), velocity[k]);
     return d;
 }
 

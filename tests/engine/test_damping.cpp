@@ -3,6 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <random>
 #include <cstdio>
 #include <numbers>
 #include <vector>
@@ -85,6 +89,40 @@ void damping_form_in_step(DampingForm form, real expected_ax) {
     const Vec<D> a = (w.particles.velocity[0] - along_x<D>(1e-9)) / dt;
     EXPECT_NEAR(a[0], expected_ax, 1e-9);
     EXPECT_NEAR(a[1], 4.0, 1e-9);
+}
+
+// The per-component form works on two components at once as bit operations (opposing_two). It must give the
+// scalar rule's bits, -copysign(alpha |F_k|, v_k) and +0 where v_k == 0, for every sign, for zeros of both signs,
+// for infinities and NaN, and for random values.
+TEST(Damping, PerComponentLanesAreTheScalarRuleBitForBit) {
+    const real inf = std::numeric_limits<real>::infinity(), nan = std::numeric_limits<real>::quiet_NaN();
+    std::vector<real> values = {0.0, -0.0, 1.0, -1.0, 3.5e-300, -2.5e300, inf, -inf, nan, 1e-320, -1e-320};
+    std::mt19937_64 random(7);
+    std::uniform_real_distribution<real> u(-1.0, 1.0);
+    for (int k = 0; k < 200; ++k) values.push_back(u(random) * std::pow(10.0, 40 * u(random)));
+    const auto bits = [](real x) {
+        std::uint64_t b;
+        std::memcpy(&b, &x, sizeof b);
+        return b;
+    };
+    long compared = 0;
+    for (real f0 : values)
+        for (real v0 : values) {
+            const real f1 = -0.5 * v0, v1 = 3 * f0;  // the second lane: other values in the same call
+            const real force[2] = {f0, f1}, velocity[2] = {v0, v1};
+            real lanes[2];
+            opposing_two(kAlpha, force, velocity, lanes);
+            ASSERT_EQ(bits(lanes[0]), bits(opposing(kAlpha * std::abs(f0), v0))) << "F " << f0 << " v " << v0;
+            ASSERT_EQ(bits(lanes[1]), bits(opposing(kAlpha * std::abs(f1), v1))) << "F " << f1 << " v " << v1;
+            ++compared;
+        }
+    EXPECT_EQ(compared, long(values.size() * values.size()));
+    // The rule itself, on numbers worked by hand: alpha |F| against the sign of v, and 0 while v == 0.
+    real out[2];
+    const real f[2] = {-3.0, 4.0}, v[2] = {2.0, -0.0};
+    opposing_two(kAlpha, f, v, out);
+    EXPECT_EQ(out[0], -0.6000000000000001);  // -0.2 * 3, rounded as the scalar product
+    EXPECT_EQ(bits(out[1]), bits(0.0));
 }
 
 TEST(Damping, VectorFormAgainstPerComponentInTheStep) {
