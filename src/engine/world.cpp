@@ -5,6 +5,7 @@
 #include <limits>
 #include <optional>
 #include <set>
+#include <stdexcept>
 #include <tuple>
 
 #include <fmt/format.h>
@@ -605,10 +606,10 @@ void World<D>::compute_clearances() {
         const Vec<D>& x = particles.position[p];
         const real r = particles.radius[p];
         auto in_list = [&](Index other) {
-            for (Index s = adjacency_start_[p]; s < adjacency_start_[p + 1]; ++s) {
-                const std::size_t k = std::size_t(adjacency_[s] >> 1);
-                if (contacts.i[k] == other || contacts.j[k] == other) return true;
-            }
+            for (Index k = pairs_as_i_start_[p]; k < pairs_as_i_start_[p + 1]; ++k)
+                if (contacts.j[std::size_t(k)] == other) return true;
+            for (Index s = pairs_as_j_start_[p]; s < pairs_as_j_start_[p + 1]; ++s)
+                if (contacts.i[std::size_t(pairs_as_j_[s])] == other) return true;
             return false;
         };
         clearance_[p] = std::max(skin_, grid_.clearance(x, r, p, kRings, in_list));
@@ -640,16 +641,25 @@ void World<D>::compute_inverse_masses() {
 template <int D>
 void World<D>::rebuild_adjacency() {
     const Index n = particles.size();
-    adjacency_start_.assign(std::size_t(n) + 1, 0);
-    for (std::size_t k = 0; k < contacts.size(); ++k) ++adjacency_start_[contacts.i[k] + 1], ++adjacency_start_[contacts.j[k] + 1];
-    for (Index p = 0; p < n; ++p) adjacency_start_[p + 1] += adjacency_start_[p];
-    adjacency_.resize(2 * contacts.size());
-    auto& fill = adjacency_fill_;
-    fill.assign(adjacency_start_.begin(), adjacency_start_.end() - 1);
-    for (std::size_t k = 0; k < contacts.size(); ++k) {  // increasing k: each particle's entries in contact order
-        adjacency_[fill[contacts.i[k]]++] = Index(2 * k);
-        adjacency_[fill[contacts.j[k]]++] = Index(2 * k + 1);
+    const std::size_t m = contacts.size();
+    pairs_as_i_start_.assign(std::size_t(n) + 1, 0);
+    pairs_as_j_start_.assign(std::size_t(n) + 1, 0);
+    for (std::size_t k = 0; k < m; ++k) {
+        // The gather sums p's pairs in slot order as two loops (as j, then its run as i), which is that order only
+        // for a list sorted by (i, j) with i < j. Every producer keeps it so; this guards the invariant.
+        const Index i = contacts.i[k], j = contacts.j[k];
+        if (!(i < j) || (k > 0 && !(contacts.i[k - 1] < i || (contacts.i[k - 1] == i && contacts.j[k - 1] < j))))
+            throw std::logic_error(fmt::format("contact list not sorted by (i, j) with i < j at slot {}: ({}, {})", k, i, j));
+        ++pairs_as_i_start_[i + 1], ++pairs_as_j_start_[j + 1];
     }
+    for (Index p = 0; p < n; ++p) {
+        pairs_as_i_start_[p + 1] += pairs_as_i_start_[p];
+        pairs_as_j_start_[p + 1] += pairs_as_j_start_[p];
+    }
+    pairs_as_j_.resize(m);
+    auto& fill = adjacency_fill_;
+    fill.assign(pairs_as_j_start_.begin(), pairs_as_j_start_.end() - 1);
+    for (std::size_t k = 0; k < m; ++k) pairs_as_j_[fill[contacts.j[k]]++] = Index(k);  // increasing k
     wall_adjacency_start_.assign(std::size_t(n) + 1, 0);
     for (std::size_t k = 0; k < wall_contacts.size(); ++k) ++wall_adjacency_start_[wall_contacts.i[k] + 1];
     for (Index p = 0; p < n; ++p) wall_adjacency_start_[p + 1] += wall_adjacency_start_[p];
@@ -725,7 +735,7 @@ void World<D>::reorder_particles(const std::vector<Index>& order) {
     break_mode_.assign(contacts.size(), 0);
     break_normal_force_.assign(contacts.size(), 0);
     break_shear_force_.assign(contacts.size(), 0);
-    if (adjacency_start_.size() == std::size_t(n) + 1) rebuild_adjacency();
+    if (pairs_as_i_start_.size() == std::size_t(n) + 1) rebuild_adjacency();
     new_index_of_old_ = std::move(*inverse);
     ++renumber_count_;
 }
@@ -1032,8 +1042,8 @@ inline void prefetch_line(const void* p) {
 template <int D>
 inline void World<D>::prefetch_loads_of(Index p) const {
     const auto* load = contacts.load.data();
-    for (Index s = adjacency_start_[p]; s < adjacency_start_[p + 1]; ++s)
-        prefetch_line(load + (adjacency_[s] >> 1));  // a 3D record is one aligned cache line
+    for (Index s = pairs_as_j_start_[p]; s < pairs_as_j_start_[p + 1]; ++s)  // its run as i is read in order
+        prefetch_line(load + pairs_as_j_[s]);  // a 3D record is one aligned cache line
 }
 
 template <int D>
@@ -1057,8 +1067,9 @@ void World<D>::gather_and_integrate() {
     const Vec<D> gravity = settings.gravity;
     const bool has_gravity = norm2(gravity) != 0;
     // The arrays through plain pointers taken once, as in compute_contact_forces.
-    const Index* const pair_start = adjacency_start_.data();
-    const Index* const pair_entry = adjacency_.data();
+    const Index* const as_i_start = pairs_as_i_start_.data();
+    const Index* const as_j_start = pairs_as_j_start_.data();
+    const Index* const as_j = pairs_as_j_.data();
     const Index* const wall_start = wall_adjacency_start_.data();
     const Index* const wall_entry = wall_adjacency_.data();
     const PairLoad<D>* const pair_load = contacts.load.data();
@@ -1079,25 +1090,25 @@ void World<D>::gather_and_integrate() {
     Spin<D>* const angular_velocity = particles.angular_velocity.data();
     Orientation<D>* const orientation = particles.orientation.data();
     real* const kinetic_energy_h = kinetic_energy_h_.data();
-    // Branch-free gather: which side of a pair p is on alternates unpredictably, and the compiler turns a
-    // conditional expression into a branch. So the side indexes a table (f + (-1) F is bit for bit f - F) and
-    // the record's two torques (2D) or two arm lengths (3D).
-    static constexpr real kSign[2] = {1.0, -1.0};
 #pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
     for (Index p = 0; p < n; ++p) {
         // 3D only: its records, one line each, come from all over the list. In 2D, where the records a particle
         // meets as j are closer and half as large, fetching them ahead made the gather slower (4-12%).
         if constexpr (D == 3)
             if (p + kPrefetchParticles < n) prefetch_loads_of(p + kPrefetchParticles);
-        // Sum the slots of p in a fixed order: its particle pairs (2k: p is i, 2k + 1: p is j), then its walls.
+        // Sum the slots of p in a fixed order, the slot order: its pairs as j (they come first in the list), its
+        // run of pairs as i, then its walls. Two plain loops: no side to look up per record.
         Vec<D> f{};
         Spin<D> t{};
-        for (Index s = pair_start[p]; s < pair_start[p + 1]; ++s) {
-            const Index e = pair_entry[s];
-            const PairLoad<D>& l = pair_load[e >> 1];
-            const int side = e & 1;
-            f += kSign[side] * l.force;
-            t += l.torque_on(side);
+        for (Index s = as_j_start[p]; s < as_j_start[p + 1]; ++s) {
+            const PairLoad<D>& l = pair_load[as_j[s]];
+            f -= l.force;  // j receives -F
+            t += l.torque_on(1);
+        }
+        for (Index k = as_i_start[p]; k < as_i_start[p + 1]; ++k) {
+            const PairLoad<D>& l = pair_load[k];
+            f += l.force;
+            t += l.torque_on(0);
         }
         for (Index s = wall_start[p]; s < wall_start[p + 1]; ++s) {
             const PairLoad<D>& l = wall_load[wall_entry[s]];

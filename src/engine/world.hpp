@@ -186,9 +186,11 @@ private:
     /// not in its list, never below the skin. Above the skin only for particles fast enough to matter
     /// (compute_clearances), so that a chip flying alone does not force a rebuild every few steps.
     std::vector<real> clearance_, wall_clearance_;
-    // CSR adjacency: for particle p, entries [adjacency_start_[p], adjacency_start_[p+1]) of adjacency_:
-    // 2k for particle pair k with p as i, 2k+1 with p as j; then wall pairs in wall_adjacency_.
-    std::vector<Index> adjacency_start_, adjacency_;
+    // Pair adjacency, read off the list's order (sorted by (i, j) with i < j): particle p is i in one run of
+    // slots, [pairs_as_i_start_[p], pairs_as_i_start_[p+1]), and j in the slots listed, ascending, in
+    // pairs_as_j_[pairs_as_j_start_[p] .. pairs_as_j_start_[p+1]), all of them before its run as i (their i is
+    // smaller). Wall pairs in wall_adjacency_.
+    std::vector<Index> pairs_as_i_start_, pairs_as_j_start_, pairs_as_j_;
     std::vector<Index> wall_adjacency_start_, wall_adjacency_;
     std::vector<real> inverse_mass_, inverse_inertia_;  ///< 1/m, 1/I (prepare, checkpoint load)
     std::vector<Index> wall_particles_;  ///< the particles with at least one wall pair, ascending
