@@ -46,8 +46,8 @@ using Vec3 = Vec<3>;
 
 template <int D>
 constexpr real dot(const Vec<D>& a, const Vec<D>& b) {
-    real s = 0;
-    for (int k = 0; k < D; ++k) s += a[k] * b[k];
+    real s = a[0] * b[0];  // not 0 + a_0 b_0: the compiler must keep that addition (it turns -0 into +0)
+    for (int k = 1; k < D; ++k) s += a[k] * b[k];
     return s;
 }
 template <int D>
