@@ -106,6 +106,39 @@ inline ContactResponse<D> frictional_contact(const ContactParams& p, const Conta
     return r;
 }
 
+/// A pair's response and its new history (u_t, state bits), handed back by value.
+template <int D>
+struct ContactUpdate {
+    ContactResponse<D> response;
+    Tangential<D> shear_displacement{};
+    std::uint8_t state = 0;
+};
+
+/// frictional_contact with the geometry and the history by value. The pair loop calls the law through these
+/// two, never by reference: once a call takes the loop's u_t or geometry by reference, the compiler keeps them
+/// in memory for every pair (8 stores and 6 loads of each pair's values, even where the call is not made).
+template <int D>
+inline ContactUpdate<D> unbonded_contact(const ContactParams& p, const ContactGeometry<D> g, Tangential<D> u,
+                                         std::uint8_t s) {
+    ContactUpdate<D> c;
+    c.response = frictional_contact(p, g, u, s);
+    c.shear_displacement = u, c.state = s;
+    return c;
+}
+
+/// The bond of a pair has just broken (Eq. 14): it is gone for good, and the pair carries the frictional contact
+/// in the same step. Out of line (a bond breaks once) and by value (above).
+template <int D>
+[[gnu::noinline, gnu::cold]] ContactUpdate<D> break_bond(const ContactParams& p, const ContactGeometry<D> g,
+                                                         Tangential<D> u, std::uint8_t s, bool tensile_break,
+                                                         bool shear_break, real normal_force, real shear_force2) {
+    ContactUpdate<D> c = unbonded_contact(p, g, u, std::uint8_t(s & ~kBonded));
+    c.response.broke = tensile_break ? (shear_break ? BreakMode::TensileAndShear : BreakMode::Tensile) : BreakMode::Shear;
+    c.response.normal_force_at_break = normal_force;
+    c.response.shear_force_at_break = std::sqrt(shear_force2);
+    return c;
+}
+
 /// One pair, bonded or not, Eqs. (13)-(14). A bond breaks at once and for good when the tensile force
 /// exceeds R_n (F_n > R_n) or the shear force exceeds R_t (|F_T| > R_t); the pair then carries the
 /// frictional contact in the same step. bond_length is d0, the centre distance at installation, so that
@@ -141,14 +174,12 @@ template <int D>
             r.shear_force = shear;
             r.force_on_i = normal_force * g.normal + in_contact_plane(shear, g.normal);
         } else {
-            s &= std::uint8_t(~kBonded);
-            r = frictional_contact(p, g, u, s);
-            r.broke = tensile_break ? (shear_break ? BreakMode::TensileAndShear : BreakMode::Tensile) : BreakMode::Shear;
-            r.normal_force_at_break = normal_force;
-            r.shear_force_at_break = norm(shear);
+            const ContactUpdate<D> c = break_bond(p, g, u, s, tensile_break, shear_break, normal_force, norm2(shear));
+            r = c.response, u = c.shear_displacement, s = c.state;
         }
     } else {
-        r = frictional_contact(p, g, u, s);
+        const ContactUpdate<D> c = unbonded_contact(p, g, u, s);
+        r = c.response, u = c.shear_displacement, s = c.state;
     }
     shear_displacement = u;
     state = s;
