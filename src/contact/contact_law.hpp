@@ -117,6 +117,8 @@ struct ContactUpdate {
 /// frictional_contact with the geometry and the history by value. The pair loop calls the law through these
 /// two, never by reference: once a call takes the loop's u_t or geometry by reference, the compiler keeps them
 /// in memory for every pair (8 stores and 6 loads of each pair's values, even where the call is not made).
+/// A wrapper rather than frictional_contact itself by value: written that way (tried), GCC builds the by-value
+/// geometry in the pair loop again, and the B49k pair loop takes 2,712M instructions instead of 2,494M.
 template <int D>
 inline ContactUpdate<D> unbonded_contact(const ContactParams& p, const ContactGeometry<D> g, Tangential<D> u,
                                          std::uint8_t s) {

@@ -22,14 +22,12 @@ inline real opposing(real magnitude, real v) { return v != 0 ? -std::copysign(ma
 /// to v_k's, and +0 where v_k == 0. The same bits as the scalar rule, without the compare-and-branch per component
 /// that the compiler makes of it.
 inline void opposing_two(real alpha, const real force[2], const real velocity[2], real out[2]) {
-    using Lanes = double __attribute__((vector_size(16)));
-    using Bits = long __attribute__((vector_size(16)));
-    constexpr long kSign = static_cast<long>(0x8000000000000000ULL);
-    const Bits sign = {kSign, kSign};
-    const Lanes f = {force[0], force[1]}, v = {velocity[0], velocity[1]};
-    const Lanes magnitude = alpha * (Lanes)((Bits)f & ~sign);                     // alpha |F_k|
-    const Bits opposite = ((Bits)magnitude & ~sign) | (((Bits)v & sign) ^ sign);  // -copysign(magnitude, v_k)
-    const Lanes d = (Lanes)(opposite & (Bits)(v != 0));                           // +0 where v_k == 0
+    constexpr std::int64_t kSign = static_cast<std::int64_t>(0x8000000000000000ULL);
+    const LaneBits2 sign = {kSign, kSign};
+    const Lanes2 f = {force[0], force[1]}, v = {velocity[0], velocity[1]};
+    const Lanes2 magnitude = alpha * (Lanes2)((LaneBits2)f & ~sign);                          // alpha |F_k|
+    const LaneBits2 opposite = ((LaneBits2)magnitude & ~sign) | (((LaneBits2)v & sign) ^ sign);  // -copysign(magnitude, v_k)
+    const Lanes2 d = (Lanes2)(opposite & (LaneBits2)(v != 0));                                // +0 where v_k == 0
     out[0] = d[0], out[1] = d[1];
 }
 

@@ -56,16 +56,14 @@ std::array<real, 4> rotate_quaternion(const std::array<real, 4>& q, const Vec3& 
     // components of q permuted and signed (A = (-q1, q0, -q3, q2), B = (-q2, q3, q0, -q1), C = (-q3, -q2, q1, q0)).
     // Lane by lane these are the terms of the Hamilton product in its usual order (a - b c is a + b (-c) exactly),
     // so the bits are those of the scalar formula; written this way the compiler needs no shuffles of its own.
-    using Pair = double __attribute__((vector_size(16)));
-    using Mask = long __attribute__((vector_size(16)));
-    const Pair q01 = {q[0], q[1]}, q23 = {q[2], q[3]};
-    const Pair q10 = __builtin_shuffle(q01, Mask{1, 0}), q32 = __builtin_shuffle(q23, Mask{1, 0});
-    const Pair minus_first = {-1.0, 1.0}, minus_second = {1.0, -1.0};
+    const Lanes2 q01 = {q[0], q[1]}, q23 = {q[2], q[3]};
+    const Lanes2 q10 = __builtin_shuffle(q01, LaneBits2{1, 0}), q32 = __builtin_shuffle(q23, LaneBits2{1, 0});
+    const Lanes2 minus_first = {-1.0, 1.0}, minus_second = {1.0, -1.0};
     const real r0 = c, r1 = dtheta[0] * s, r2 = dtheta[1] * s, r3 = dtheta[2] * s;
-    const Pair p01 = ((r0 * q01 + r1 * (q10 * minus_first)) + r2 * (q23 * minus_first)) + r3 * (-q32);
-    const Pair p23 = ((r0 * q23 + r1 * (q32 * minus_first)) + r2 * (q01 * minus_second)) + r3 * q10;
+    const Lanes2 p01 = ((r0 * q01 + r1 * (q10 * minus_first)) + r2 * (q23 * minus_first)) + r3 * (-q32);
+    const Lanes2 p23 = ((r0 * q23 + r1 * (q32 * minus_first)) + r2 * (q01 * minus_second)) + r3 * q10;
     const real scale = 1.5 - 0.5 * (p01[0] * p01[0] + p01[1] * p01[1] + p23[0] * p23[0] + p23[1] * p23[1]);
-    const Pair a = p01 * scale, b = p23 * scale;
+    const Lanes2 a = p01 * scale, b = p23 * scale;
     return {a[0], a[1], b[0], b[1]};
 }
 

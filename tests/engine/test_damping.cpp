@@ -105,7 +105,6 @@ TEST(Damping, PerComponentLanesAreTheScalarRuleBitForBit) {
         std::memcpy(&b, &x, sizeof b);
         return b;
     };
-    long compared = 0;
     for (real f0 : values)
         for (real v0 : values) {
             const real f1 = -0.5 * v0, v1 = 3 * f0;  // the second lane: other values in the same call
@@ -114,9 +113,7 @@ TEST(Damping, PerComponentLanesAreTheScalarRuleBitForBit) {
             opposing_two(kAlpha, force, velocity, lanes);
             ASSERT_EQ(bits(lanes[0]), bits(opposing(kAlpha * std::abs(f0), v0))) << "F " << f0 << " v " << v0;
             ASSERT_EQ(bits(lanes[1]), bits(opposing(kAlpha * std::abs(f1), v1))) << "F " << f1 << " v " << v1;
-            ++compared;
         }
-    EXPECT_EQ(compared, long(values.size() * values.size()));
     // The rule itself, on numbers worked by hand: alpha |F| against the sign of v, and 0 while v == 0.
     real out[2];
     const real f[2] = {-3.0, 4.0}, v[2] = {2.0, -0.0};
