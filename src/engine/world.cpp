@@ -12,6 +12,7 @@
 
 #include "core/error.hpp"
 #include "core/permutation.hpp"
+#include "engine/pair_lanes.hpp"
 #include "engine/time_step.hpp"
 #include "neighbour/space_filling_curve.hpp"
 
@@ -804,7 +805,7 @@ bool World<D>::closest_point_on_primitive(Index q, const Vec<D>& x, ClosestPoint
 }
 
 template <int D>
-void World<D>::compute_contact_forces() {
+long World<D>::compute_pair_forces(std::size_t begin, std::size_t end) {
     // The arrays through plain pointers, read once: through the vectors the compiler must assume that a
     // store into one contact array may change another vector's data pointer, and loads them all again for
     // every pair (9% of the 2D loop's instructions). Same operations, same bits.
@@ -822,12 +823,10 @@ void World<D>::compute_contact_forces() {
     real* const normal_force = contacts.normal_force.data();
     PairLoad<D>* const load = contacts.load.data();
     const real dt = dt_;
-    const long count = long(contacts.size());
+    const std::size_t count = contacts.size();
     long breaks = 0;
-#pragma omp parallel for schedule(static) reduction(+ : breaks) if (count >= kMinParallelItems)
-    for (long kk = 0; kk < count; ++kk) {
-        const std::size_t k = std::size_t(kk);
-        if (kk + kPrefetchPairs < count) {  // the second particle of a pair further on: its rows lie anywhere
+    for (std::size_t k = begin; k < end; ++k) {
+        if (k + kPrefetchPairs < count) {  // the second particle of a pair further on: its rows lie anywhere
             const Index ahead = second[k + kPrefetchPairs];
             __builtin_prefetch(&x[ahead]), __builtin_prefetch(&v[ahead]), __builtin_prefetch(&w[ahead]);
         }
@@ -872,6 +871,50 @@ void World<D>::compute_contact_forces() {
             ++breaks;
         }
     }
+    return breaks;
+}
+
+template <int D>
+void World<D>::compute_contact_forces() {
+    const long count = long(contacts.size());
+    long breaks = 0;
+    if constexpr (D == 3) {
+        // The common case in SIMD lanes where the processor has them (contact/bonded_pairs_in_lanes.hpp): groups
+        // of W slots, each group computed in lanes or, when one of its slots needs it, by compute_pair_forces. The
+        // same bits either way.
+        const PairLanesKernel lanes = pair_lanes_kernel(pair_lanes());
+        if (lanes.width > 1) {
+            const PairLoopArrays3 arrays{particles.position.data(), particles.velocity.data(),
+                                         particles.angular_velocity.data(), particles.radius.data(), contacts.i.data(),
+                                         contacts.j.data(), contacts.pair.data(), contacts.bond_length.data(),
+                                         contacts.bond_strength_factor.data(), contacts.state.data(),
+                                         contacts.shear_displacement.data(), contacts.normal_force.data(),
+                                         contacts.load.data(), &interactions.by_pair_index(0), dt_, count};
+            const long width = lanes.width, groups = count / width;
+            constexpr long kGroupsPerChunk = 64;
+            const long chunks = (groups + kGroupsPerChunk - 1) / kGroupsPerChunk;
+            long groups_handed_back = 0;
+#pragma omp parallel for schedule(static) reduction(+ : breaks, groups_handed_back) if (count >= kMinParallelItems)
+            for (long c = 0; c < chunks; ++c) {
+                std::size_t handed_back[kGroupsPerChunk];
+                const long first_group = c * kGroupsPerChunk;
+                const std::size_t n = lanes.run(arrays, std::size_t(first_group * width),
+                                                std::size_t(std::min(kGroupsPerChunk, groups - first_group)), handed_back);
+                for (std::size_t h = 0; h < n; ++h) breaks += compute_pair_forces(handed_back[h], handed_back[h] + std::size_t(width));
+                groups_handed_back += long(n);
+            }
+            breaks += compute_pair_forces(std::size_t(groups * width), std::size_t(count));  // the last few
+            breaks_this_step_ = breaks;
+            lane_groups_ += groups, lane_groups_handed_back_ += groups_handed_back;
+            return;
+        }
+    }
+    // Blocks of slots, each computed by one call (each slot independent of the others).
+    constexpr long kSlotsPerBlock = 256;
+    const long blocks = (count + kSlotsPerBlock - 1) / kSlotsPerBlock;
+#pragma omp parallel for schedule(static) reduction(+ : breaks) if (count >= kMinParallelItems)
+    for (long b = 0; b < blocks; ++b)
+        breaks += compute_pair_forces(std::size_t(b * kSlotsPerBlock), std::size_t(std::min(count, (b + 1) * kSlotsPerBlock)));
     breaks_this_step_ = breaks;
 }
 

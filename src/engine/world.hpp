@@ -126,6 +126,10 @@ public:
     /// Contact point of particle pair k at the current positions.
     Vec<D> contact_point(std::size_t k) const;
     long neighbour_rebuilds() const { return rebuilds_; }
+    /// 3D: groups of pair slots computed in SIMD lanes so far, and how many of them the lanes handed back to the
+    /// scalar law (a bond breaking, an unbonded contact, ...): see contact/bonded_pairs_in_lanes.hpp.
+    long pair_lane_groups() const { return lane_groups_; }
+    long pair_lane_groups_handed_back() const { return lane_groups_handed_back_; }
 
     // ---- numbering ----------------------------------------------------------------------------------
     /// Renumber the particles along the Z-order curve of their present positions (space_filling_curve.hpp), so
@@ -149,6 +153,7 @@ private:
     void begin_step();
     void update_neighbour_list(bool force_rebuild = false);
     void compute_contact_forces();
+    long compute_pair_forces(std::size_t begin, std::size_t end);  ///< slots [begin, end), the reference law; breaks
     void compute_wall_contact_forces();
     void compute_wall_contacts_of_particle(Index p);
     void collect_breakage_events();
@@ -212,6 +217,7 @@ private:
     std::vector<std::uint8_t> break_mode_;   ///< per particle pair: BreakMode of this step
     std::vector<real> break_normal_force_, break_shear_force_;
     long breaks_this_step_ = 0;
+    long lane_groups_ = 0, lane_groups_handed_back_ = 0;
     std::vector<real> kinetic_energy_h_;     ///< per particle, of the last step
 };
 

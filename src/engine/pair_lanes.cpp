@@ -1,0 +1,135 @@
+// The lane helpers are instantiated at the end of this file, outside the header's own -Wpsabi pragma; they are all
+// inlined into the target-attributed entry points below, so no vector crosses a call.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+#include "engine/pair_lanes.hpp"
+
+#include <atomic>
+#include <cstdlib>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace rockdem {
+
+namespace {
+
+// Rows of the second particle of the pairs this many slots ahead are fetched early (no effect on results), as
+// in the scalar pair loop.
+constexpr std::size_t kPrefetchSlots = 16;
+
+template <int W>
+[[gnu::always_inline]] inline std::size_t run_groups(const PairLoopArrays3& arrays, std::size_t begin,
+                                                     std::size_t groups, std::size_t* fallback) {
+    // A local copy: the caller's may be changed by any store of a state byte (a char may alias anything), and the
+    // compiler would load the pointers again for every group.
+    const PairLoopArrays3 a = arrays;
+    std::size_t handed_back = 0;
+    const std::size_t count = std::size_t(a.count);
+    for (std::size_t g = 0; g < groups; ++g) {
+        const std::size_t k = begin + g * W;
+        for (std::size_t l = 0; l < std::size_t(W); ++l)
+            if (k + kPrefetchSlots + l < count) {
+                const Index ahead = a.second[k + kPrefetchSlots + l];
+                __builtin_prefetch(&a.x[ahead]), __builtin_prefetch(&a.v[ahead]), __builtin_prefetch(&a.w[ahead]);
+            }
+        if (!lanes::bonded_pairs_in_lanes<W>(a, k)) fallback[handed_back++] = k;
+    }
+    return handed_back;
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define ROCKDEM_HAS_PAIR_LANES 1
+// The instruction sets as target attributes: the rest of the program stays baseline x86-64. No "fma": the lanes
+// must round as the scalar code does (the build also says -ffp-contract=off).
+[[gnu::target("avx2")]] std::size_t run_avx2(const PairLoopArrays3& a, std::size_t begin, std::size_t groups,
+                                             std::size_t* fallback) {
+    return run_groups<4>(a, begin, groups, fallback);
+}
+[[gnu::target("avx512f")]] std::size_t run_avx512(const PairLoopArrays3& a, std::size_t begin, std::size_t groups,
+                                                  std::size_t* fallback) {
+    return run_groups<8>(a, begin, groups, fallback);
+}
+#else
+#define ROCKDEM_HAS_PAIR_LANES 0
+#endif
+
+bool supported(PairLanes lanes) {
+#if ROCKDEM_HAS_PAIR_LANES
+    switch (lanes) {
+        case PairLanes::Scalar: return true;
+        case PairLanes::Avx2: return __builtin_cpu_supports("avx2");
+        case PairLanes::Avx512: return __builtin_cpu_supports("avx512f");
+    }
+    return false;
+#else
+    return lanes == PairLanes::Scalar;
+#endif
+}
+
+PairLanes lanes_from_environment() {
+    const char* name = std::getenv("ROCKDEM_PAIR_LANES");
+    if (!name || !*name) return best_pair_lanes();
+    const PairLanes lanes = parse_pair_lanes(name, "environment variable ROCKDEM_PAIR_LANES");
+    if (!supported(lanes))
+        throw std::invalid_argument(fmt::format("environment variable ROCKDEM_PAIR_LANES={}: this processor has no {}",
+                                                name, name));
+    return lanes;
+}
+
+std::atomic<int> chosen{-1};
+
+}  // namespace
+
+PairLanes best_pair_lanes() {
+    // AVX2 before AVX-512: on the development machine (AMD Zen 5) the 8 lanes ran the 3D bench 22% slower than
+    // the 4 (docs/performance.md). Both give the same bits.
+    if (supported(PairLanes::Avx2)) return PairLanes::Avx2;
+    if (supported(PairLanes::Avx512)) return PairLanes::Avx512;
+    return PairLanes::Scalar;
+}
+
+PairLanes pair_lanes() {
+    int c = chosen.load(std::memory_order_relaxed);
+    if (c < 0) {
+        c = int(lanes_from_environment());
+        chosen.store(c, std::memory_order_relaxed);
+    }
+    return PairLanes(c);
+}
+
+void set_pair_lanes(PairLanes lanes) {
+    if (!supported(lanes))
+        throw std::invalid_argument(fmt::format("pair lanes {}: this processor has none", pair_lanes_name(lanes)));
+    chosen.store(int(lanes), std::memory_order_relaxed);
+}
+
+PairLanesKernel pair_lanes_kernel(PairLanes lanes) {
+#if ROCKDEM_HAS_PAIR_LANES
+    switch (lanes) {
+        case PairLanes::Avx2: return {4, run_avx2};
+        case PairLanes::Avx512: return {8, run_avx512};
+        case PairLanes::Scalar: break;
+    }
+#endif
+    (void)lanes;
+    return {};
+}
+
+const char* pair_lanes_name(PairLanes lanes) {
+    switch (lanes) {
+        case PairLanes::Avx2: return "avx2";
+        case PairLanes::Avx512: return "avx512";
+        case PairLanes::Scalar: break;
+    }
+    return "scalar";
+}
+
+PairLanes parse_pair_lanes(const std::string& name, const std::string& what) {
+    if (name == "scalar") return PairLanes::Scalar;
+    if (name == "avx2") return PairLanes::Avx2;
+    if (name == "avx512") return PairLanes::Avx512;
+    throw std::invalid_argument(fmt::format("{}: '{}' is not one of scalar, avx2, avx512", what, name));
+}
+
+}  // namespace rockdem

@@ -1,0 +1,122 @@
+// The 3D pair loop in SIMD lanes (contact/bonded_pairs_in_lanes.hpp) gives the scalar pair loop's bits: a bonded
+// block of spheres cut by a fast wedge (bonds stretched, sheared and broken, frictional contacts, neighbour
+// rebuilds, renumbering) is run once with the scalar law alone and once with each instruction set this processor
+// has, and every state array is compared byte for byte.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <memory>
+#include <stdexcept>
+
+#include "engine/pair_lanes.hpp"
+#include "scenario/cutting.hpp"
+#include "specimen/packing.hpp"
+#include "support/world_builder.hpp"
+
+using namespace rockdem;
+
+namespace {
+
+template <typename T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+struct CutRun3 {
+    World<3> world;
+    std::unique_ptr<CuttingTest<3>> cut;
+};
+
+CutRun3 wedge_cut(PairLanes lanes, long steps) {
+    set_pair_lanes(lanes);
+    CutRun3 r;
+    r.world = test::small_world<3>({2650.0, 2e7, 1e7, 0.5, 2.0, 4.0, 0.2});
+    PackingSpec<3> s;
+    s.size = Vec3{{0.012, 0.008, 0.008}};
+    s.radius_min = 0.0004;
+    s.radius_max = 0.0006;
+    s.count = 900;
+    s.seed = 11;
+    const Packing<3> pk = generate_packing(s);
+    for (std::size_t k = 0; k < pk.radius.size(); ++k) test::add_ball<3>(r.world, pk.position[k], pk.radius[k]);
+    r.world.bond_touching_pairs(1e-5);
+    r.world.settings.renumber_interval = 200;
+    CuttingSpec c;
+    c.depth = 0.003;
+    c.speed = 10.0;      // fast, so that the tool breaks bonds within the test
+    c.start_gap = 1e-5;  // m: the tool starts at the rock face
+    c.tool_normal_stiffness = 2e7, c.tool_shear_stiffness = 1e7;
+    r.cut = std::make_unique<CuttingTest<3>>(c);
+    r.cut->setup(r.world);
+    r.world.prepare();
+    for (long k = 0; k < steps; ++k) {
+        r.cut->before_step(r.world);
+        const long renumbered = r.world.renumber_count();
+        r.world.step();
+        if (r.world.renumber_count() != renumbered) r.cut->renumber(r.world.renumbering());
+        r.cut->after_step(r.world);
+    }
+    return r;
+}
+
+}  // namespace
+
+TEST(PairLanes, EveryInstructionSetGivesTheScalarBits) {
+    const PairLanes before = pair_lanes();
+    const long steps = 700;
+    const CutRun3 reference = wedge_cut(PairLanes::Scalar, steps);
+    EXPECT_EQ(reference.world.pair_lane_groups(), 0);
+    ASSERT_GT(reference.world.broken_bond_count(), 20) << "the test must break bonds";
+    ASSERT_GT(reference.world.neighbour_rebuilds(), 1) << "the test must rebuild the contact list";
+    ASSERT_GT(reference.world.renumber_count(), 0) << "the test must renumber";
+    int tested = 0;
+    for (const PairLanes lanes : {PairLanes::Avx2, PairLanes::Avx512}) {
+        try {
+            set_pair_lanes(lanes);
+        } catch (const std::invalid_argument&) {
+            continue;  // this processor has no such lanes
+        }
+        ++tested;
+        SCOPED_TRACE(pair_lanes_name(lanes));
+        const CutRun3 run = wedge_cut(lanes, steps);
+        const World<3>& a = reference.world;
+        const World<3>& b = run.world;
+        // Both ways through the lanes are taken: groups computed in lanes, groups handed back to the scalar law.
+        EXPECT_GT(b.pair_lane_groups(), 2 * b.pair_lane_groups_handed_back());
+        EXPECT_GT(b.pair_lane_groups_handed_back(), 0);
+        EXPECT_EQ(a.broken_bond_count(), b.broken_bond_count());
+        EXPECT_EQ(a.neighbour_rebuilds(), b.neighbour_rebuilds());
+        EXPECT_EQ(a.particles.id, b.particles.id);
+        EXPECT_TRUE(same_bits(a.particles.position, b.particles.position));
+        EXPECT_TRUE(same_bits(a.particles.velocity, b.particles.velocity));
+        EXPECT_TRUE(same_bits(a.particles.angular_velocity, b.particles.angular_velocity));
+        EXPECT_TRUE(same_bits(a.particles.orientation, b.particles.orientation));
+        EXPECT_TRUE(same_bits(a.contacts.i, b.contacts.i));
+        EXPECT_TRUE(same_bits(a.contacts.j, b.contacts.j));
+        EXPECT_TRUE(same_bits(a.contacts.state, b.contacts.state));
+        EXPECT_TRUE(same_bits(a.contacts.shear_displacement, b.contacts.shear_displacement));
+        EXPECT_TRUE(same_bits(a.contacts.normal_force, b.contacts.normal_force));
+        EXPECT_TRUE(same_bits(a.contacts.load, b.contacts.load));
+        EXPECT_EQ(std::memcmp(&a.walls[0].force, &b.walls[0].force, sizeof(Vec3)), 0);
+        for (std::size_t k = 0; k < a.broken_bonds.size() && k < b.broken_bonds.size(); ++k) {
+            EXPECT_EQ(a.broken_bonds[k].step, b.broken_bonds[k].step);
+            EXPECT_EQ(std::memcmp(&a.broken_bonds[k].normal_force, &b.broken_bonds[k].normal_force, sizeof(real)), 0);
+        }
+    }
+    set_pair_lanes(before);
+    if (tested == 0) GTEST_SKIP() << "this processor has neither AVX2 nor AVX-512: only the scalar pair loop runs";
+}
+
+TEST(PairLanes, NamesAreParsedAndAnUnknownNameIsAnError) {
+    EXPECT_EQ(parse_pair_lanes("scalar", "test"), PairLanes::Scalar);
+    EXPECT_EQ(parse_pair_lanes("avx2", "test"), PairLanes::Avx2);
+    EXPECT_EQ(parse_pair_lanes("avx512", "test"), PairLanes::Avx512);
+    try {
+        parse_pair_lanes("sse9", "environment variable ROCKDEM_PAIR_LANES");
+        FAIL() << "an unknown name must be an error";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("ROCKDEM_PAIR_LANES"), std::string::npos);
+        EXPECT_NE(std::string(e.what()).find("scalar, avx2, avx512"), std::string::npos);
+    }
+    EXPECT_EQ(pair_lanes_kernel(PairLanes::Scalar).width, 1);
+}
