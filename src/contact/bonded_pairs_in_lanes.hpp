@@ -17,6 +17,7 @@
 #pragma GCC diagnostic ignored "-Wpsabi"
 
 #include <cstddef>
+#include <cstring>
 #include <cstdint>
 #include <utility>
 
@@ -111,11 +112,69 @@ template <int W, typename F>
 [[gnu::always_inline]] inline typename Of<W>::V lanes_of(F f) {
     return lanes_of<W>(f, std::make_index_sequence<W>{});
 }
-/// Rows p[at(l)] of a Vec3 array, one per lane.
+/// Two reals: half of a 4-lane register.
+typedef real Half __attribute__((vector_size(16)));
+
+/// Rows p[at(l)] of a Vec3 array, one per lane. 4 lanes: (x, y) of a row is one 16-byte load, rows 0 and 2 and
+/// rows 1 and 3 share a register, and two interleaves give the x and the y lanes (7 instructions for 8 values,
+/// where one load and one insert per value took 12).
 template <int W, typename At>
 [[gnu::always_inline]] inline V3<W> rows(const Vec3* p, At at) {
-    return {lanes_of<W>([&](int l) { return p[at(l)][0]; }), lanes_of<W>([&](int l) { return p[at(l)][1]; }),
-            lanes_of<W>([&](int l) { return p[at(l)][2]; })};
+    using V = typename Of<W>::V;
+    const V z = lanes_of<W>([&](int l) { return p[at(l)][2]; });
+    if constexpr (W == 4) {
+        Half r0, r1, r2, r3;
+        std::memcpy(&r0, p[at(0)].c.data(), sizeof(Half)), std::memcpy(&r1, p[at(1)].c.data(), sizeof(Half));
+        std::memcpy(&r2, p[at(2)].c.data(), sizeof(Half)), std::memcpy(&r3, p[at(3)].c.data(), sizeof(Half));
+        const V rows02 = __builtin_shufflevector(r0, r2, 0, 1, 2, 3);  // x0 y0 x2 y2
+        const V rows13 = __builtin_shufflevector(r1, r3, 0, 1, 2, 3);  // x1 y1 x3 y3
+        return {__builtin_shufflevector(rows02, rows13, 0, 4, 2, 6), __builtin_shufflevector(rows02, rows13, 1, 5, 3, 7), z};
+    } else {
+        return {lanes_of<W>([&](int l) { return p[at(l)][0]; }), lanes_of<W>([&](int l) { return p[at(l)][1]; }), z};
+    }
+}
+
+/// The inverse of rows for the slots k .. k+W-1 of a Vec3 array.
+template <int W>
+[[gnu::always_inline]] inline void store_rows(Vec3* p, std::size_t k, const V3<W>& a) {
+    if constexpr (W == 4) {
+        using V = typename Of<W>::V;
+        const V xy02 = __builtin_shufflevector(a.x, a.y, 0, 4, 2, 6);  // x0 y0 x2 y2
+        const V xy13 = __builtin_shufflevector(a.x, a.y, 1, 5, 3, 7);  // x1 y1 x3 y3
+        const Half h0 = __builtin_shufflevector(xy02, xy02, 0, 1), h1 = __builtin_shufflevector(xy13, xy13, 0, 1);
+        const Half h2 = __builtin_shufflevector(xy02, xy02, 2, 3), h3 = __builtin_shufflevector(xy13, xy13, 2, 3);
+        std::memcpy(&p[k][0], &h0, sizeof(Half)), std::memcpy(&p[k + 1][0], &h1, sizeof(Half));
+        std::memcpy(&p[k + 2][0], &h2, sizeof(Half)), std::memcpy(&p[k + 3][0], &h3, sizeof(Half));
+        for (int l = 0; l < W; ++l) p[k + std::size_t(l)][2] = a.z[l];
+    } else {
+        for (int l = 0; l < W; ++l) p[k + std::size_t(l)] = Vec3{{a.x[l], a.y[l], a.z[l]}};
+    }
+}
+
+/// The load records of slots k .. k+W-1 from their eight fields in lanes. 4 lanes: two 4 x 4 transposes, each
+/// record as two 32-byte stores.
+template <int W>
+[[gnu::always_inline]] inline void store_loads(PairLoad<3>* load, std::size_t k, const V3<W>& force, const V3<W>& moment,
+                                               const typename Of<W>::V& arm_i, const typename Of<W>::V& arm_j) {
+    if constexpr (W == 4) {
+        using V = typename Of<W>::V;
+        const auto store_columns = [&](const V& a, const V& b, const V& c, const V& d, std::size_t offset) {
+            const V ab02 = __builtin_shufflevector(a, b, 0, 4, 2, 6), ab13 = __builtin_shufflevector(a, b, 1, 5, 3, 7);
+            const V cd02 = __builtin_shufflevector(c, d, 0, 4, 2, 6), cd13 = __builtin_shufflevector(c, d, 1, 5, 3, 7);
+            const V row[4] = {__builtin_shufflevector(ab02, cd02, 0, 1, 4, 5), __builtin_shufflevector(ab13, cd13, 0, 1, 4, 5),
+                              __builtin_shufflevector(ab02, cd02, 2, 3, 6, 7), __builtin_shufflevector(ab13, cd13, 2, 3, 6, 7)};
+            for (int l = 0; l < 4; ++l)
+                std::memcpy(reinterpret_cast<char*>(&load[k + std::size_t(l)]) + offset, &row[l], sizeof(V));
+        };
+        // A record is force (x, y, z), moment (x, y, z), the two arms: 8 reals, 64 bytes.
+        static_assert(offsetof(PairLoad<3>, moment) == 24 && offsetof(PairLoad<3>, arm) == 48);
+        store_columns(force.x, force.y, force.z, moment.x, 0);
+        store_columns(moment.y, moment.z, arm_i, arm_j, 32);
+    } else {
+        for (int l = 0; l < W; ++l)
+            load[k + std::size_t(l)] = PairLoad<3>{Vec3{{force.x[l], force.y[l], force.z[l]}},
+                                                   Vec3{{moment.x[l], moment.y[l], moment.z[l]}}, {arm_i[l], arm_j[l]}};
+    }
 }
 
 /// Slots k .. k+W-1: their pairs' forces in lanes, written into the slots exactly as the scalar pair loop writes
@@ -131,7 +190,8 @@ template <int W>
     const V3<W> xj = rows<W>(a.x, [&](int l) { return J[l]; });
     const V3<W> d = xj - xi;
     const V distance = lanes::sqrt<W>(dot(d, d));
-    const V d0 = lanes_of<W>([&](int l) { return a.bond_length[k + l]; });
+    V d0;
+    std::memcpy(&d0, a.bond_length + k, sizeof(V));
     const V ri = lanes_of<W>([&](int l) { return a.r[I[l]]; });
     const V rj = lanes_of<W>([&](int l) { return a.r[J[l]]; });
     const V radii = ri + rj;
@@ -202,11 +262,10 @@ template <int W>
         const std::size_t s = k + std::size_t(l);
         const std::uint8_t b = a.state[s];
         a.state[s] = bonded[l] ? std::uint8_t((b & ~kFresh) | kTouching) : std::uint8_t(b & ~(kTouching | kFresh));
-        a.spring[s] = Vec3{{spring.x[l], spring.y[l], spring.z[l]}};
-        a.normal_force[s] = force_n[l];
-        a.load[s] = PairLoad<3>{Vec3{{force.x[l], force.y[l], force.z[l]}}, Vec3{{moment.x[l], moment.y[l], moment.z[l]}},
-                                {arm_i[l], arm_j[l]}};
     }
+    std::memcpy(a.normal_force + k, &force_n, sizeof(V));
+    store_rows<W>(a.spring, k, spring);
+    store_loads<W>(a.load, k, force, moment, arm_i, arm_j);
     return true;
 }
 

@@ -28,8 +28,8 @@ template <int W>
     const std::size_t count = std::size_t(a.count);
     for (std::size_t g = 0; g < groups; ++g) {
         const std::size_t k = begin + g * W;
-        for (std::size_t l = 0; l < std::size_t(W); ++l)
-            if (k + kPrefetchSlots + l < count) {
+        if (k + kPrefetchSlots + W <= count)
+            for (std::size_t l = 0; l < std::size_t(W); ++l) {
                 const Index ahead = a.second[k + kPrefetchSlots + l];
                 __builtin_prefetch(&a.x[ahead]), __builtin_prefetch(&a.v[ahead]), __builtin_prefetch(&a.w[ahead]);
             }
