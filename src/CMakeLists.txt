@@ -10,7 +10,7 @@ add_library(rockdem_core STATIC
   specimen/packing.cpp
   specimen/bond_strength_spread.cpp
   engine/world.cpp
-  engine/pair_lanes.cpp
+  engine/simd_lanes.cpp
   io/scenario_file.cpp
   io/output.cpp
   io/checkpoint.cpp

@@ -14,7 +14,7 @@ add_executable(rockdem_tests
   engine/test_determinism.cpp         # bitwise identical for any thread count
   engine/test_mesh_contact.cpp        # spheres on triangle meshes: shared edges and vertices
   engine/test_renumbering.cpp         # space-filling-curve renumbering is a relabelling
-  engine/test_pair_lanes.cpp          # the 3D pair loop in SIMD lanes gives the scalar bits
+  engine/test_simd_lanes.cpp          # the 3D pair loop in SIMD lanes gives the scalar bits
   contact/test_bond_breakage.cpp      # P8, P9
   contact/test_contact_law.cpp
   neighbour/test_cell_grid.cpp        # P16

@@ -1,26 +1,21 @@
 // The 3D pair loop's common case in SIMD lanes: W slots of the contact list at once (W = 4 with AVX2, 8 with
-// AVX-512), each lane one pair, with the scalar formula's operations in the scalar formula's order, so that every
-// lane computes the bits the scalar pair loop computes (IEEE +, -, *, / and sqrt are exact-rounded in a lane as in
-// a scalar register, and the build forbids contracting a*b+c into one rounding: -ffp-contract=off).
+// AVX-512), each lane one pair, with the scalar law's operations in the scalar law's order (core/lanes.hpp), so
+// that every lane computes the bits the scalar pair loop computes.
 //
 // The common case, which the lanes cover: an intact bond that does not break this step, its spring rotated by the
 // small-angle rule of rotate_into_contact_plane (or a spring of zero length), and a pair with no bond that lies
 // apart. A group of W slots with any other lane (a bond that breaks, an unbonded pair in contact, a spring turned
 // by more than about 0.06 degrees in a step, coincident centres) writes nothing and is handed back whole to the
 // scalar pair loop, which is the reference: see compute_contact_forces in engine/world.cpp.
-//
-// Helpers are always inlined into the entry points (engine/pair_lanes.cpp), which carry the instruction set as a
-// target attribute; no vector crosses a call, so GCC's note that passing 32- and 64-byte vectors by value
-// depends on the instruction set (-Wpsabi) does not apply.
 #pragma once
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wpsabi"
 
 #include <cstddef>
-#include <cstring>
 #include <cstdint>
-#include <utility>
+#include <cstring>
 
+#include "core/lanes.hpp"
 #include "core/vec.hpp"
 #include "model/contact_list.hpp"
 #include "model/material.hpp"
@@ -49,108 +44,6 @@ struct PairLoopArrays3 {
 
 namespace lanes {
 
-/// W reals (V) and W 64-bit integers (M: masks, all bits set for true), as GCC vector extensions.
-template <int W>
-struct Of;
-template <>
-struct Of<4> {
-    typedef real V __attribute__((vector_size(32)));
-    typedef std::int64_t M __attribute__((vector_size(32)));
-};
-template <>
-struct Of<8> {
-    typedef real V __attribute__((vector_size(64)));
-    typedef std::int64_t M __attribute__((vector_size(64)));
-};
-
-/// Three lanes vectors: the x, y and z components of W vectors.
-template <int W>
-struct V3 {
-    using V = typename Of<W>::V;
-    V x, y, z;
-};
-
-// Vec<3>'s operations, component by component as in core/vec.hpp.
-template <int W>
-[[gnu::always_inline]] inline V3<W> operator+(const V3<W>& a, const V3<W>& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-template <int W>
-[[gnu::always_inline]] inline V3<W> operator-(const V3<W>& a, const V3<W>& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-template <int W>
-[[gnu::always_inline]] inline V3<W> operator*(const V3<W>& a, const typename Of<W>::V& s) { return {a.x * s, a.y * s, a.z * s}; }
-/// dot(a, b) = (a_x b_x + a_y b_y) + a_z b_z, the order of core/vec.hpp.
-template <int W>
-[[gnu::always_inline]] inline typename Of<W>::V dot(const V3<W>& a, const V3<W>& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-template <int W>
-[[gnu::always_inline]] inline V3<W> cross(const V3<W>& a, const V3<W>& b) {
-    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-/// where m: a, else b (lane by lane, the bits of the one chosen).
-template <int W>
-[[gnu::always_inline]] inline V3<W> select(const typename Of<W>::M& m, const V3<W>& a, const V3<W>& b) {
-    return {m ? a.x : b.x, m ? a.y : b.y, m ? a.z : b.z};
-}
-/// sqrt in each lane (GCC turns the loop into one vsqrtpd).
-template <int W>
-[[gnu::always_inline]] inline typename Of<W>::V sqrt(const typename Of<W>::V& a) {
-    typename Of<W>::V s;
-    for (int l = 0; l < W; ++l) s[l] = __builtin_sqrt(a[l]);
-    return s;
-}
-template <int W>
-[[gnu::always_inline]] inline bool any(const typename Of<W>::M& m) {
-    std::int64_t a = 0;
-    for (int l = 0; l < W; ++l) a |= m[l];
-    return a != 0;
-}
-
-/// f(l) in lane l.
-template <int W, typename F, std::size_t... L>
-[[gnu::always_inline]] inline typename Of<W>::V lanes_of(F f, std::index_sequence<L...>) {
-    return typename Of<W>::V{f(int(L))...};
-}
-template <int W, typename F>
-[[gnu::always_inline]] inline typename Of<W>::V lanes_of(F f) {
-    return lanes_of<W>(f, std::make_index_sequence<W>{});
-}
-/// Two reals: half of a 4-lane register.
-typedef real Half __attribute__((vector_size(16)));
-
-/// Rows p[at(l)] of a Vec3 array, one per lane. 4 lanes: (x, y) of a row is one 16-byte load, rows 0 and 2 and
-/// rows 1 and 3 share a register, and two interleaves give the x and the y lanes (7 instructions for 8 values,
-/// where one load and one insert per value took 12).
-template <int W, typename At>
-[[gnu::always_inline]] inline V3<W> rows(const Vec3* p, At at) {
-    using V = typename Of<W>::V;
-    const V z = lanes_of<W>([&](int l) { return p[at(l)][2]; });
-    if constexpr (W == 4) {
-        Half r0, r1, r2, r3;
-        std::memcpy(&r0, p[at(0)].c.data(), sizeof(Half)), std::memcpy(&r1, p[at(1)].c.data(), sizeof(Half));
-        std::memcpy(&r2, p[at(2)].c.data(), sizeof(Half)), std::memcpy(&r3, p[at(3)].c.data(), sizeof(Half));
-        const V rows02 = __builtin_shufflevector(r0, r2, 0, 1, 2, 3);  // x0 y0 x2 y2
-        const V rows13 = __builtin_shufflevector(r1, r3, 0, 1, 2, 3);  // x1 y1 x3 y3
-        return {__builtin_shufflevector(rows02, rows13, 0, 4, 2, 6), __builtin_shufflevector(rows02, rows13, 1, 5, 3, 7), z};
-    } else {
-        return {lanes_of<W>([&](int l) { return p[at(l)][0]; }), lanes_of<W>([&](int l) { return p[at(l)][1]; }), z};
-    }
-}
-
-/// The inverse of rows for the slots k .. k+W-1 of a Vec3 array.
-template <int W>
-[[gnu::always_inline]] inline void store_rows(Vec3* p, std::size_t k, const V3<W>& a) {
-    if constexpr (W == 4) {
-        using V = typename Of<W>::V;
-        const V xy02 = __builtin_shufflevector(a.x, a.y, 0, 4, 2, 6);  // x0 y0 x2 y2
-        const V xy13 = __builtin_shufflevector(a.x, a.y, 1, 5, 3, 7);  // x1 y1 x3 y3
-        const Half h0 = __builtin_shufflevector(xy02, xy02, 0, 1), h1 = __builtin_shufflevector(xy13, xy13, 0, 1);
-        const Half h2 = __builtin_shufflevector(xy02, xy02, 2, 3), h3 = __builtin_shufflevector(xy13, xy13, 2, 3);
-        std::memcpy(&p[k][0], &h0, sizeof(Half)), std::memcpy(&p[k + 1][0], &h1, sizeof(Half));
-        std::memcpy(&p[k + 2][0], &h2, sizeof(Half)), std::memcpy(&p[k + 3][0], &h3, sizeof(Half));
-        for (int l = 0; l < W; ++l) p[k + std::size_t(l)][2] = a.z[l];
-    } else {
-        for (int l = 0; l < W; ++l) p[k + std::size_t(l)] = Vec3{{a.x[l], a.y[l], a.z[l]}};
-    }
-}
-
 /// The load records of slots k .. k+W-1 from their eight fields in lanes. 4 lanes: two 4 x 4 transposes, each
 /// record as two 32-byte stores.
 template <int W>
@@ -159,10 +52,8 @@ template <int W>
     if constexpr (W == 4) {
         using V = typename Of<W>::V;
         const auto store_columns = [&](const V& a, const V& b, const V& c, const V& d, std::size_t offset) {
-            const V ab02 = __builtin_shufflevector(a, b, 0, 4, 2, 6), ab13 = __builtin_shufflevector(a, b, 1, 5, 3, 7);
-            const V cd02 = __builtin_shufflevector(c, d, 0, 4, 2, 6), cd13 = __builtin_shufflevector(c, d, 1, 5, 3, 7);
-            const V row[4] = {__builtin_shufflevector(ab02, cd02, 0, 1, 4, 5), __builtin_shufflevector(ab13, cd13, 0, 1, 4, 5),
-                              __builtin_shufflevector(ab02, cd02, 2, 3, 6, 7), __builtin_shufflevector(ab13, cd13, 2, 3, 6, 7)};
+            V row[4];
+            transpose4(a, b, c, d, row[0], row[1], row[2], row[3]);
             for (int l = 0; l < 4; ++l)
                 std::memcpy(reinterpret_cast<char*>(&load[k + std::size_t(l)]) + offset, &row[l], sizeof(V));
         };
@@ -190,8 +81,7 @@ template <int W>
     const V3<W> xj = rows<W>(a.x, [&](int l) { return J[l]; });
     const V3<W> d = xj - xi;
     const V distance = lanes::sqrt<W>(dot(d, d));
-    V d0;
-    std::memcpy(&d0, a.bond_length + k, sizeof(V));
+    const V d0 = load<W>(a.bond_length + k);
     const V ri = lanes_of<W>([&](int l) { return a.r[I[l]]; });
     const V rj = lanes_of<W>([&](int l) { return a.r[J[l]]; });
     const V radii = ri + rj;
@@ -263,7 +153,7 @@ template <int W>
         const std::uint8_t b = a.state[s];
         a.state[s] = bonded[l] ? std::uint8_t((b & ~kFresh) | kTouching) : std::uint8_t(b & ~(kTouching | kFresh));
     }
-    std::memcpy(a.normal_force + k, &force_n, sizeof(V));
+    store<W>(a.normal_force + k, force_n);
     store_rows<W>(a.spring, k, spring);
     store_loads<W>(a.load, k, force, moment, arm_i, arm_j);
     return true;

@@ -12,7 +12,8 @@
 
 #include "core/error.hpp"
 #include "core/permutation.hpp"
-#include "engine/pair_lanes.hpp"
+#include "engine/integration.hpp"
+#include "engine/simd_lanes.hpp"
 #include "engine/time_step.hpp"
 #include "neighbour/space_filling_curve.hpp"
 
@@ -25,47 +26,14 @@ namespace {
 // does not depend on it (each item is computed and stored independently, in a fixed order).
 [[maybe_unused]] constexpr long kMinParallelItems = 1024;
 
-// Software prefetch distances (no effect on the results): the pair loop fetches the rows of the second particle
-// of the pair this many slots ahead, the 3D gather the load records of the particle this many rows ahead. Their
-// addresses are known early but scattered, which the hardware prefetcher cannot follow.
+// Software prefetch distance (no effect on the results): the pair loop fetches the rows of the second particle of
+// the pair this many slots ahead (the 3D gather's distance is in engine/integration.hpp). Their addresses are known
+// early but scattered, which the hardware prefetcher cannot follow.
 constexpr long kPrefetchPairs = 16;
-constexpr Index kPrefetchParticles = 4;
 
 template <int D>
 Spin<D> zero() {
     return Spin<D>{};
-}
-
-// Rotate a unit quaternion q = (w, x, y, z) by the incremental rotation vector dtheta of Eq. (9): q <- r q with
-// r = (cos(a/2), sin(a/2) dtheta / a), a = |dtheta|. A step turns a particle by far less than 0.01 rad, where the
-// series of cos(a/2) and sin(a/2)/a to a^4 are exact in double precision (the next terms are below 3e-17): no
-// square root, sine or cosine per particle and step. The product is brought back to unit length by one Newton
-// step for 1/sqrt(|p|^2), exact to rounding since |p|^2 - 1 is itself of the order of the rounding.
-std::array<real, 4> rotate_quaternion(const std::array<real, 4>& q, const Vec3& dtheta) {
-    const real a2 = norm2(dtheta);
-    if (a2 == 0) return q;
-    real s, c;  // sin(a/2) / a and cos(a/2)
-    if (a2 < 1e-4) {
-        constexpr real k24 = 1.0 / 24, k80 = 1.0 / 80, k8 = 1.0 / 8, k48 = 1.0 / 48;
-        s = 0.5 * (1 - a2 * k24 * (1 - a2 * k80));  // 1/2 - a^2/48 + a^4/3840
-        c = 1 - a2 * k8 * (1 - a2 * k48);           // 1 - a^2/8 + a^4/384
-    } else {
-        const real a = std::sqrt(a2);
-        s = std::sin(0.5 * a) / a, c = std::cos(0.5 * a);
-    }
-    // p = r q as two pairs of lanes, (p0, p1) and (p2, p3): p = ((r0 q + r1 A) + r2 B) + r3 C with A, B, C the
-    // components of q permuted and signed (A = (-q1, q0, -q3, q2), B = (-q2, q3, q0, -q1), C = (-q3, -q2, q1, q0)).
-    // Lane by lane these are the terms of the Hamilton product in its usual order (a - b c is a + b (-c) exactly),
-    // so the bits are those of the scalar formula; written this way the compiler needs no shuffles of its own.
-    const Lanes2 q01 = {q[0], q[1]}, q23 = {q[2], q[3]};
-    const Lanes2 q10 = __builtin_shuffle(q01, LaneBits2{1, 0}), q32 = __builtin_shuffle(q23, LaneBits2{1, 0});
-    const Lanes2 minus_first = {-1.0, 1.0}, minus_second = {1.0, -1.0};
-    const real r0 = c, r1 = dtheta[0] * s, r2 = dtheta[1] * s, r3 = dtheta[2] * s;
-    const Lanes2 p01 = ((r0 * q01 + r1 * (q10 * minus_first)) + r2 * (q23 * minus_first)) + r3 * (-q32);
-    const Lanes2 p23 = ((r0 * q23 + r1 * (q32 * minus_first)) + r2 * (q01 * minus_second)) + r3 * q10;
-    const real scale = 1.5 - 0.5 * (p01[0] * p01[0] + p01[1] * p01[1] + p23[0] * p23[0] + p23[1] * p23[1]);
-    const Lanes2 a = p01 * scale, b = p23 * scale;
-    return {a[0], a[1], b[0], b[1]};
 }
 
 /// The slot numbers 0..m-1 sorted by key(slot) (unique keys: a contact list's (i, j)).
@@ -882,7 +850,7 @@ void World<D>::compute_contact_forces() {
         // The common case in SIMD lanes where the processor has them (contact/bonded_pairs_in_lanes.hpp): groups
         // of W slots, each group computed in lanes or, when one of its slots needs it, by compute_pair_forces. The
         // same bits either way.
-        const PairLanesKernel lanes = pair_lanes_kernel(pair_lanes());
+        const SimdLanesKernel lanes = simd_lanes_kernel(simd_lanes());
         if (lanes.width > 1) {
             const PairLoopArrays3 arrays{particles.position.data(), particles.velocity.data(),
                                          particles.angular_velocity.data(), particles.radius.data(), contacts.i.data(),
@@ -1070,23 +1038,6 @@ void World<D>::collect_breakage_events() {
     }
 }
 
-/// Ask for the cache line holding *p. GCC deletes a loop of __builtin_prefetch alone as a loop without side
-/// effects (it did, for the loop below: no prefetch instruction was left in the gather); an asm statement stays.
-inline void prefetch_line(const void* p) {
-#if defined(__x86_64__) || defined(__i386__)
-    asm volatile("prefetcht0 %0" : : "m"(*static_cast<const char*>(p)));
-#else
-    __builtin_prefetch(p);
-#endif
-}
-
-template <int D>
-inline void World<D>::prefetch_loads_of(Index p) const {
-    const auto* load = contacts.load.data();
-    for (Index s = pairs_as_j_start_[p]; s < pairs_as_j_start_[p + 1]; ++s)  // its run as i is read in order
-        prefetch_line(load + pairs_as_j_[s]);  // a 3D record is one aligned cache line
-}
-
 template <int D>
 void World<D>::gather_forces_per_wall() {
     for (auto& w : walls) w.force = Vec<D>{}, w.moment = Spin<D>{};
@@ -1099,99 +1050,37 @@ void World<D>::gather_forces_per_wall() {
 }
 
 template <int D>
+GatherArrays<D> World<D>::gather_arrays() {
+    return {pairs_as_i_start_.data(), pairs_as_j_start_.data(), pairs_as_j_.data(), wall_adjacency_start_.data(),
+            wall_adjacency_.data(), contacts.load.data(), wall_contacts.load.data(), materials.data(),
+            particles.material.data(), particles.constraint.data(), particles.rotation_locked.data(),
+            particles.prescribed_velocity.data(), particles.mass.data(), particles.inertia.data(),
+            inverse_mass_.data(), inverse_inertia_.data(), particles.force.data(), particles.torque.data(),
+            particles.position.data(), particles.velocity.data(), particles.angular_velocity.data(),
+            particles.orientation.data(), kinetic_energy_h_.data(), settings.gravity, norm2(settings.gravity) != 0,
+            settings.damping_form, dt_, particles.size()};
+}
+
+template <int D>
 void World<D>::gather_and_integrate() {
     // One pass over the particles: the sum of the pair slots in a fixed order, gravity, damping and the
     // central differences, each particle independent of the others (one parallel loop, one fork/join).
-    const Index n = particles.size();
-    const real dt = dt_;
-    const DampingForm form = settings.damping_form;
-    const Vec<D> gravity = settings.gravity;
-    const bool has_gravity = norm2(gravity) != 0;
-    // The arrays through plain pointers taken once, as in compute_contact_forces.
-    const Index* const as_i_start = pairs_as_i_start_.data();
-    const Index* const as_j_start = pairs_as_j_start_.data();
-    const Index* const as_j = pairs_as_j_.data();
-    const Index* const wall_start = wall_adjacency_start_.data();
-    const Index* const wall_entry = wall_adjacency_.data();
-    const PairLoad<D>* const pair_load = contacts.load.data();
-    const PairLoad<D>* const wall_load = wall_contacts.load.data();
-    const Material* const material = materials.data();
-    const std::int32_t* const material_of = particles.material.data();
-    const Constraint* const constraint = particles.constraint.data();
-    const std::uint8_t* const rotation_locked = particles.rotation_locked.data();
-    const Vec<D>* const prescribed_velocity = particles.prescribed_velocity.data();
-    const real* const mass = particles.mass.data();
-    const real* const inertia = particles.inertia.data();
-    const real* const inverse_mass = inverse_mass_.data();
-    const real* const inverse_inertia = inverse_inertia_.data();
-    Vec<D>* const force = particles.force.data();
-    Spin<D>* const torque = particles.torque.data();
-    Vec<D>* const position = particles.position.data();
-    Vec<D>* const velocity = particles.velocity.data();
-    Spin<D>* const angular_velocity = particles.angular_velocity.data();
-    Orientation<D>* const orientation = particles.orientation.data();
-    real* const kinetic_energy_h = kinetic_energy_h_.data();
-#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
-    for (Index p = 0; p < n; ++p) {
-        // 3D only: its records, one line each, come from all over the list. In 2D, where the records a particle
-        // meets as j are closer and half as large, fetching them ahead made the gather slower (4-12%).
-        if constexpr (D == 3)
-            if (p + kPrefetchParticles < n) prefetch_loads_of(p + kPrefetchParticles);
-        // Sum the slots of p in a fixed order, the slot order: its pairs as j (they come first in the list), its
-        // run of pairs as i, then its walls. Two plain loops: no side to look up per record.
-        Vec<D> f{};
-        Spin<D> t{};
-        for (Index s = as_j_start[p]; s < as_j_start[p + 1]; ++s) {
-            const PairLoad<D>& l = pair_load[as_j[s]];
-            f -= l.force;  // j receives -F
-            t += l.torque_on(1);
+    const GatherArrays<D> arrays = gather_arrays();
+    const Index n = arrays.count;
+#pragma omp parallel if (n >= kMinParallelItems)
+    {
+        const GatherArrays<D> a = arrays;  // this thread's copy: the pointers stay in registers
+#pragma omp for schedule(static)
+        for (Index p = 0; p < n; ++p) {
+            if constexpr (D == 3)
+                if (p + kPrefetchParticles < n) prefetch_loads_of(a, p + kPrefetchParticles);
+            Vec<D> f;
+            Spin<D> t;
+            sum_loads(a, p, f, t);
+            a.force[p] = f;
+            a.torque[p] = t;
+            integrate_particle(a, p, f, t);
         }
-        for (Index k = as_i_start[p]; k < as_i_start[p + 1]; ++k) {
-            const PairLoad<D>& l = pair_load[k];
-            f += l.force;
-            t += l.torque_on(0);
-        }
-        for (Index s = wall_start[p]; s < wall_start[p + 1]; ++s) {
-            const PairLoad<D>& l = wall_load[wall_entry[s]];
-            f += l.force;
-            t += l.torque_on(0);
-        }
-        if (has_gravity) f += mass[p] * gravity;  // body force
-        force[p] = f;
-        torque[p] = t;
-        const Vec<D> v_old = velocity[p];
-        const Spin<D> w_old = angular_velocity[p];
-        Vec<D> v_new = v_old;
-        Spin<D> w_new = w_old;
-        switch (constraint[p]) {
-            case Constraint::Fixed:
-                v_new = Vec<D>{}, w_new = Spin<D>{};
-                break;
-            case Constraint::PrescribedVelocity:
-                v_new = prescribed_velocity[p];
-                break;
-            case Constraint::Free: {
-                const Material& mat = material[material_of[p]];
-                const Vec<D> f_damp = damping_force(form, mat.translational_damping, f, v_old);  // Eq. (16)
-                const Vec<D> acceleration = (f + f_damp) * inverse_mass[p];                       // Eqs. (4), (15)
-                v_new = v_old + acceleration * dt;                                                // Eq. (5)
-                if (!rotation_locked[p]) {
-                    const Spin<D> t_damp = damping_force(form, mat.rotational_damping, t, w_old);   // Eq. (16)
-                    const Spin<D> angular_acceleration = (t + t_damp) * inverse_inertia[p];         // Eq. (7)
-                    w_new = w_old + angular_acceleration * dt;                                      // Eq. (8)
-                }
-                break;
-            }
-        }
-        velocity[p] = v_new;
-        angular_velocity[p] = w_new;
-        position[p] += v_new * dt;          // Eq. (6)
-        const Spin<D> dtheta = w_new * dt;  // Eq. (9)
-        if constexpr (D == 2)
-            orientation[p] += dtheta;
-        else
-            orientation[p] = rotate_quaternion(orientation[p], dtheta);
-        kinetic_energy_h[p] = 0.5 * mass[p] * dot(v_old, v_new) + 0.5 * inertia[p] * dot(w_old, w_new);
     }
 }
 

@@ -10,6 +10,7 @@
 #include "contact/contact_law.hpp"
 #include "core/vec.hpp"
 #include "engine/damping.hpp"
+#include "engine/integration.hpp"
 #include "engine/time_step.hpp"
 #include "geometry/wall.hpp"
 #include "model/contact_list.hpp"
@@ -158,8 +159,8 @@ private:
     void compute_wall_contacts_of_particle(Index p);
     void collect_breakage_events();
     void gather_forces_per_wall();
-    void prefetch_loads_of(Index p) const;  ///< the load records the gather of p will read (3D)
     void gather_and_integrate();
+    GatherArrays<D> gather_arrays();  ///< the pointers of the gather and the integration
     void move_walls();
 
     void rebuild_adjacency();

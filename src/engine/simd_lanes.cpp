@@ -2,7 +2,7 @@
 // inlined into the target-attributed entry points below, so no vector crosses a call.
 #pragma GCC diagnostic ignored "-Wpsabi"
 
-#include "engine/pair_lanes.hpp"
+#include "engine/simd_lanes.hpp"
 
 #include <atomic>
 #include <cstdlib>
@@ -54,25 +54,25 @@ template <int W>
 #define ROCKDEM_HAS_PAIR_LANES 0
 #endif
 
-bool supported(PairLanes lanes) {
+bool supported(SimdLanes lanes) {
 #if ROCKDEM_HAS_PAIR_LANES
     switch (lanes) {
-        case PairLanes::Scalar: return true;
-        case PairLanes::Avx2: return __builtin_cpu_supports("avx2");
-        case PairLanes::Avx512: return __builtin_cpu_supports("avx512f");
+        case SimdLanes::Scalar: return true;
+        case SimdLanes::Avx2: return __builtin_cpu_supports("avx2");
+        case SimdLanes::Avx512: return __builtin_cpu_supports("avx512f");
     }
     return false;
 #else
-    return lanes == PairLanes::Scalar;
+    return lanes == SimdLanes::Scalar;
 #endif
 }
 
-PairLanes lanes_from_environment() {
-    const char* name = std::getenv("ROCKDEM_PAIR_LANES");
-    if (!name || !*name) return best_pair_lanes();
-    const PairLanes lanes = parse_pair_lanes(name, "environment variable ROCKDEM_PAIR_LANES");
+SimdLanes lanes_from_environment() {
+    const char* name = std::getenv("ROCKDEM_SIMD_LANES");
+    if (!name || !*name) return best_simd_lanes();
+    const SimdLanes lanes = parse_simd_lanes(name, "environment variable ROCKDEM_SIMD_LANES");
     if (!supported(lanes))
-        throw std::invalid_argument(fmt::format("environment variable ROCKDEM_PAIR_LANES={}: this processor has no {}",
+        throw std::invalid_argument(fmt::format("environment variable ROCKDEM_SIMD_LANES={}: this processor has no {}",
                                                 name, name));
     return lanes;
 }
@@ -81,54 +81,54 @@ std::atomic<int> chosen{-1};
 
 }  // namespace
 
-PairLanes best_pair_lanes() {
+SimdLanes best_simd_lanes() {
     // AVX2 before AVX-512: on the development machine (AMD Zen 5) the 8 lanes ran the 3D bench 22% slower than
     // the 4 (docs/performance.md). Both give the same bits.
-    if (supported(PairLanes::Avx2)) return PairLanes::Avx2;
-    if (supported(PairLanes::Avx512)) return PairLanes::Avx512;
-    return PairLanes::Scalar;
+    if (supported(SimdLanes::Avx2)) return SimdLanes::Avx2;
+    if (supported(SimdLanes::Avx512)) return SimdLanes::Avx512;
+    return SimdLanes::Scalar;
 }
 
-PairLanes pair_lanes() {
+SimdLanes simd_lanes() {
     int c = chosen.load(std::memory_order_relaxed);
     if (c < 0) {
         c = int(lanes_from_environment());
         chosen.store(c, std::memory_order_relaxed);
     }
-    return PairLanes(c);
+    return SimdLanes(c);
 }
 
-void set_pair_lanes(PairLanes lanes) {
+void set_simd_lanes(SimdLanes lanes) {
     if (!supported(lanes))
-        throw std::invalid_argument(fmt::format("pair lanes {}: this processor has none", pair_lanes_name(lanes)));
+        throw std::invalid_argument(fmt::format("pair lanes {}: this processor has none", simd_lanes_name(lanes)));
     chosen.store(int(lanes), std::memory_order_relaxed);
 }
 
-PairLanesKernel pair_lanes_kernel(PairLanes lanes) {
+SimdLanesKernel simd_lanes_kernel(SimdLanes lanes) {
 #if ROCKDEM_HAS_PAIR_LANES
     switch (lanes) {
-        case PairLanes::Avx2: return {4, run_avx2};
-        case PairLanes::Avx512: return {8, run_avx512};
-        case PairLanes::Scalar: break;
+        case SimdLanes::Avx2: return {4, run_avx2};
+        case SimdLanes::Avx512: return {8, run_avx512};
+        case SimdLanes::Scalar: break;
     }
 #endif
     (void)lanes;
     return {};
 }
 
-const char* pair_lanes_name(PairLanes lanes) {
+const char* simd_lanes_name(SimdLanes lanes) {
     switch (lanes) {
-        case PairLanes::Avx2: return "avx2";
-        case PairLanes::Avx512: return "avx512";
-        case PairLanes::Scalar: break;
+        case SimdLanes::Avx2: return "avx2";
+        case SimdLanes::Avx512: return "avx512";
+        case SimdLanes::Scalar: break;
     }
     return "scalar";
 }
 
-PairLanes parse_pair_lanes(const std::string& name, const std::string& what) {
-    if (name == "scalar") return PairLanes::Scalar;
-    if (name == "avx2") return PairLanes::Avx2;
-    if (name == "avx512") return PairLanes::Avx512;
+SimdLanes parse_simd_lanes(const std::string& name, const std::string& what) {
+    if (name == "scalar") return SimdLanes::Scalar;
+    if (name == "avx2") return SimdLanes::Avx2;
+    if (name == "avx512") return SimdLanes::Avx512;
     throw std::invalid_argument(fmt::format("{}: '{}' is not one of scalar, avx2, avx512", what, name));
 }
 

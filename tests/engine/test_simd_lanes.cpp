@@ -8,7 +8,7 @@
 #include <memory>
 #include <stdexcept>
 
-#include "engine/pair_lanes.hpp"
+#include "engine/simd_lanes.hpp"
 #include "scenario/cutting.hpp"
 #include "specimen/packing.hpp"
 #include "support/world_builder.hpp"
@@ -27,8 +27,8 @@ struct CutRun3 {
     std::unique_ptr<CuttingTest<3>> cut;
 };
 
-CutRun3 wedge_cut(PairLanes lanes, long steps) {
-    set_pair_lanes(lanes);
+CutRun3 wedge_cut(SimdLanes lanes, long steps) {
+    set_simd_lanes(lanes);
     CutRun3 r;
     r.world = test::small_world<3>({2650.0, 2e7, 1e7, 0.5, 2.0, 4.0, 0.2});
     PackingSpec<3> s;
@@ -61,23 +61,23 @@ CutRun3 wedge_cut(PairLanes lanes, long steps) {
 
 }  // namespace
 
-TEST(PairLanes, EveryInstructionSetGivesTheScalarBits) {
-    const PairLanes before = pair_lanes();
+TEST(SimdLanes, EveryInstructionSetGivesTheScalarBits) {
+    const SimdLanes before = simd_lanes();
     const long steps = 700;
-    const CutRun3 reference = wedge_cut(PairLanes::Scalar, steps);
+    const CutRun3 reference = wedge_cut(SimdLanes::Scalar, steps);
     EXPECT_EQ(reference.world.pair_lane_groups(), 0);
     ASSERT_GT(reference.world.broken_bond_count(), 20) << "the test must break bonds";
     ASSERT_GT(reference.world.neighbour_rebuilds(), 1) << "the test must rebuild the contact list";
     ASSERT_GT(reference.world.renumber_count(), 0) << "the test must renumber";
     int tested = 0;
-    for (const PairLanes lanes : {PairLanes::Avx2, PairLanes::Avx512}) {
+    for (const SimdLanes lanes : {SimdLanes::Avx2, SimdLanes::Avx512}) {
         try {
-            set_pair_lanes(lanes);
+            set_simd_lanes(lanes);
         } catch (const std::invalid_argument&) {
             continue;  // this processor has no such lanes
         }
         ++tested;
-        SCOPED_TRACE(pair_lanes_name(lanes));
+        SCOPED_TRACE(simd_lanes_name(lanes));
         const CutRun3 run = wedge_cut(lanes, steps);
         const World<3>& a = reference.world;
         const World<3>& b = run.world;
@@ -103,20 +103,20 @@ TEST(PairLanes, EveryInstructionSetGivesTheScalarBits) {
             EXPECT_EQ(std::memcmp(&a.broken_bonds[k].normal_force, &b.broken_bonds[k].normal_force, sizeof(real)), 0);
         }
     }
-    set_pair_lanes(before);
+    set_simd_lanes(before);
     if (tested == 0) GTEST_SKIP() << "this processor has neither AVX2 nor AVX-512: only the scalar pair loop runs";
 }
 
-TEST(PairLanes, NamesAreParsedAndAnUnknownNameIsAnError) {
-    EXPECT_EQ(parse_pair_lanes("scalar", "test"), PairLanes::Scalar);
-    EXPECT_EQ(parse_pair_lanes("avx2", "test"), PairLanes::Avx2);
-    EXPECT_EQ(parse_pair_lanes("avx512", "test"), PairLanes::Avx512);
+TEST(SimdLanes, NamesAreParsedAndAnUnknownNameIsAnError) {
+    EXPECT_EQ(parse_simd_lanes("scalar", "test"), SimdLanes::Scalar);
+    EXPECT_EQ(parse_simd_lanes("avx2", "test"), SimdLanes::Avx2);
+    EXPECT_EQ(parse_simd_lanes("avx512", "test"), SimdLanes::Avx512);
     try {
-        parse_pair_lanes("sse9", "environment variable ROCKDEM_PAIR_LANES");
+        parse_simd_lanes("sse9", "environment variable ROCKDEM_SIMD_LANES");
         FAIL() << "an unknown name must be an error";
     } catch (const std::invalid_argument& e) {
-        EXPECT_NE(std::string(e.what()).find("ROCKDEM_PAIR_LANES"), std::string::npos);
+        EXPECT_NE(std::string(e.what()).find("ROCKDEM_SIMD_LANES"), std::string::npos);
         EXPECT_NE(std::string(e.what()).find("scalar, avx2, avx512"), std::string::npos);
     }
-    EXPECT_EQ(pair_lanes_kernel(PairLanes::Scalar).width, 1);
+    EXPECT_EQ(simd_lanes_kernel(SimdLanes::Scalar).width, 1);
 }
