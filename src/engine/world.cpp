@@ -790,6 +790,10 @@ long World<D>::compute_pair_forces(std::size_t begin, std::size_t end) {
     Tangential<D>* const spring = contacts.shear_displacement.data();
     real* const normal_force = contacts.normal_force.data();
     PairLoad<D>* const load = contacts.load.data();
+    const ContactParams* const params = &interactions.by_pair_index(0);
+    std::uint8_t* const break_mode = break_mode_.data();
+    real* const break_normal_force = break_normal_force_.data();
+    real* const break_shear_force = break_shear_force_.data();
     const real dt = dt_;
     const std::size_t count = contacts.size();
     long breaks = 0;
@@ -807,8 +811,11 @@ long World<D>::compute_pair_forces(std::size_t begin, std::size_t end) {
         const real d0 = bond_length[k];
         const real contact_distance = d0 > 0 ? std::min(r[i] + r[j], d0) : r[i] + r[j];
         const bool may_touch = (state[k] & kBonded) || distance < contact_distance;
-        if (!may_touch || distance == 0) {  // apart and unbonded: no force, no spring
-            contacts.separate(k);
+        if (!may_touch || distance == 0) {  // apart and unbonded: no force, no spring (ContactList::separate)
+            state[k] = std::uint8_t(state[k] & ~(kTouching | kFresh));
+            spring[k] = Tangential<D>{};
+            normal_force[k] = 0;
+            load[k] = PairLoad<D>{};
             continue;
         }
         const Vec<D> normal = d / distance;
@@ -823,7 +830,7 @@ long World<D>::compute_pair_forces(std::size_t begin, std::size_t end) {
         const Tangential<D> increment =
             (tangential_part(v[j] - v[i], normal) - spin_cross_normal(lever_spin, normal)) * dt;
         const ContactGeometry<D> g{normal, distance, contact_distance, increment};
-        const ContactResponse<D> res = elastic_brittle_contact(interactions.by_pair_index(pair[k]), g, d0, spring[k],
+        const ContactResponse<D> res = elastic_brittle_contact(params[pair[k]], g, d0, spring[k],
                                                               state[k], real(strength_factor[k]));
         normal_force[k] = res.normal_force;
         // Both lever arms lie along n, so the torques are the lever lengths times n x F: in 2D that is F_T (n x t
@@ -833,9 +840,9 @@ long World<D>::compute_pair_forces(std::size_t begin, std::size_t end) {
         else
             load[k] = {res.force_on_i, cross(normal, res.force_on_i), {lever_i, lever_j}};
         if (res.broke != BreakMode::None) {
-            break_mode_[k] = std::uint8_t(res.broke);
-            break_normal_force_[k] = res.normal_force_at_break;
-            break_shear_force_[k] = res.shear_force_at_break;
+            break_mode[k] = std::uint8_t(res.broke);
+            break_normal_force[k] = res.normal_force_at_break;
+            break_shear_force[k] = res.shear_force_at_break;
             ++breaks;
         }
     }

@@ -11,6 +11,7 @@
 
 #include "core/error.hpp"
 #include "core/threads.hpp"
+#include "engine/simd_lanes.hpp"
 #include "io/checkpoint.hpp"
 #include "io/output.hpp"
 #include "io/picture.hpp"
@@ -331,6 +332,12 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
     s["renumberings"] = world.renumber_count();  // along the space-filling curve, at load and during the run
     s["wall_seconds"] = wall_seconds;
     s["threads"] = thread_count();
+    // The instruction set of the 3D pair loop's lanes (the same bits whichever), and how much of the list they took.
+    s["simd_lanes"] = D == 3 ? simd_lanes_name(simd_lanes()) : "scalar";
+    if constexpr (D == 3) {
+        s["pair_lane_groups"] = world.pair_lane_groups();
+        s["pair_lane_groups_handed_back"] = world.pair_lane_groups_handed_back();
+    }
     s["particle_steps_per_second"] = wall_seconds > 0 ? double(world.particles.size()) * double(done - done_at_start) / wall_seconds : 0.0;
     // The stepping without this run's first step (which builds the neighbour list): what bench/peers times.
     s["wall_seconds_first_step"] = first_step_seconds;
