@@ -6,7 +6,7 @@
 // small-angle rule of rotate_into_contact_plane (or a spring of zero length), and a pair with no bond that lies
 // apart. A group of W slots with any other lane (a bond that breaks, an unbonded pair in contact, a spring turned
 // by more than about 0.06 degrees in a step, coincident centres) writes nothing and is handed back whole to the
-// scalar pair loop, which is the reference: see compute_contact_forces in engine/world.cpp.
+// scalar pair loop, which is the reference: World::compute_pair_forces in engine/world.cpp.
 #pragma once
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wpsabi"
@@ -22,7 +22,7 @@
 
 namespace rockdem {
 
-/// What the 3D pair loop reads and writes, as plain pointers (see compute_contact_forces).
+/// What the 3D pair loop reads and writes, as plain pointers (see World::compute_pair_forces).
 struct PairLoopArrays3 {
     const Vec3* x;
     const Vec3* v;
@@ -76,7 +76,7 @@ template <int W>
     using M = typename Of<W>::M;
     const Index* const I = a.first + k;
     const Index* const J = a.second + k;
-    // The geometry, as in compute_contact_forces.
+    // The geometry, as in World::compute_pair_forces.
     const V3<W> xi = rows<W>(a.x, [&](int l) { return I[l]; });
     const V3<W> xj = rows<W>(a.x, [&](int l) { return J[l]; });
     const V3<W> d = xj - xi;

@@ -39,7 +39,7 @@ template <int W>
 }
 
 #if defined(__x86_64__) && defined(__GNUC__)
-#define ROCKDEM_HAS_PAIR_LANES 1
+#define ROCKDEM_HAS_SIMD_LANES 1
 // The instruction sets as target attributes: the rest of the program stays baseline x86-64. No "fma": the lanes
 // must round as the scalar code does (the build also says -ffp-contract=off).
 [[gnu::target("avx2")]] std::size_t run_avx2(const PairLoopArrays3& a, std::size_t begin, std::size_t groups,
@@ -51,11 +51,11 @@ template <int W>
     return run_groups<8>(a, begin, groups, fallback);
 }
 #else
-#define ROCKDEM_HAS_PAIR_LANES 0
+#define ROCKDEM_HAS_SIMD_LANES 0
 #endif
 
 bool supported(SimdLanes lanes) {
-#if ROCKDEM_HAS_PAIR_LANES
+#if ROCKDEM_HAS_SIMD_LANES
     switch (lanes) {
         case SimdLanes::Scalar: return true;
         case SimdLanes::Avx2: return __builtin_cpu_supports("avx2");
@@ -105,7 +105,7 @@ void set_simd_lanes(SimdLanes lanes) {
 }
 
 SimdLanesKernel simd_lanes_kernel(SimdLanes lanes) {
-#if ROCKDEM_HAS_PAIR_LANES
+#if ROCKDEM_HAS_SIMD_LANES
     switch (lanes) {
         case SimdLanes::Avx2: return {4, run_avx2};
         case SimdLanes::Avx512: return {8, run_avx512};

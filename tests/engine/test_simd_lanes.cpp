@@ -1,13 +1,14 @@
 // The 3D pair loop in SIMD lanes (contact/bonded_pairs_in_lanes.hpp) gives the scalar pair loop's bits: a bonded
 // block of spheres cut by a fast wedge (bonds stretched, sheared and broken, frictional contacts, neighbour
-// rebuilds, renumbering) is run once with the scalar law alone and once with each instruction set this processor
-// has, and every state array is compared byte for byte.
+// rebuilds, renumbering) is run once with the scalar law alone on one thread and once with each instruction set
+// this processor has on two, and every state array is compared byte for byte.
 #include <gtest/gtest.h>
 
 #include <cstring>
 #include <memory>
 #include <stdexcept>
 
+#include "core/threads.hpp"
 #include "engine/simd_lanes.hpp"
 #include "scenario/cutting.hpp"
 #include "specimen/packing.hpp"
@@ -27,8 +28,9 @@ struct CutRun3 {
     std::unique_ptr<CuttingTest<3>> cut;
 };
 
-CutRun3 wedge_cut(SimdLanes lanes, long steps) {
+CutRun3 wedge_cut(SimdLanes lanes, long steps, int threads) {
     set_simd_lanes(lanes);
+    set_thread_count(threads);
     CutRun3 r;
     r.world = test::small_world<3>({2650.0, 2e7, 1e7, 0.5, 2.0, 4.0, 0.2});
     PackingSpec<3> s;
@@ -63,8 +65,10 @@ CutRun3 wedge_cut(SimdLanes lanes, long steps) {
 
 TEST(SimdLanes, EveryInstructionSetGivesTheScalarBits) {
     const SimdLanes before = simd_lanes();
+    const int threads_before = thread_count();
     const long steps = 700;
-    const CutRun3 reference = wedge_cut(SimdLanes::Scalar, steps);
+    // The reference on one thread, the lanes on two: the lanes' groups are split between the threads.
+    const CutRun3 reference = wedge_cut(SimdLanes::Scalar, steps, 1);
     EXPECT_EQ(reference.world.pair_lane_groups(), 0);
     ASSERT_GT(reference.world.broken_bond_count(), 20) << "the test must break bonds";
     ASSERT_GT(reference.world.neighbour_rebuilds(), 1) << "the test must rebuild the contact list";
@@ -78,7 +82,7 @@ TEST(SimdLanes, EveryInstructionSetGivesTheScalarBits) {
         }
         ++tested;
         SCOPED_TRACE(simd_lanes_name(lanes));
-        const CutRun3 run = wedge_cut(lanes, steps);
+        const CutRun3 run = wedge_cut(lanes, steps, 2);
         const World<3>& a = reference.world;
         const World<3>& b = run.world;
         // Both ways through the lanes are taken: groups computed in lanes, groups handed back to the scalar law.
@@ -104,6 +108,7 @@ TEST(SimdLanes, EveryInstructionSetGivesTheScalarBits) {
         }
     }
     set_simd_lanes(before);
+    set_thread_count(threads_before);
     if (tested == 0) GTEST_SKIP() << "this processor has neither AVX2 nor AVX-512: only the scalar pair loop runs";
 }
 
