@@ -16,31 +16,11 @@
 #include <cstring>
 
 #include "core/lanes.hpp"
+#include "contact/pair_arrays.hpp"
 #include "core/vec.hpp"
 #include "model/contact_list.hpp"
-#include "model/material.hpp"
 
 namespace rockdem {
-
-/// What the 3D pair loop reads and writes, as plain pointers (see World::compute_pair_forces).
-struct PairLoopArrays3 {
-    const Vec3* x;
-    const Vec3* v;
-    const Vec3* w;
-    const real* r;
-    const Index* first;
-    const Index* second;
-    const std::int32_t* pair;
-    const real* bond_length;
-    const float* strength_factor;
-    std::uint8_t* state;
-    Vec3* spring;
-    real* normal_force;
-    PairLoad<3>* load;
-    const ContactParams* params;  ///< InteractionTable by pair index
-    real dt;
-    long count;  ///< slots in the list
-};
 
 namespace lanes {
 
@@ -71,7 +51,7 @@ template <int W>
 /// Slots k .. k+W-1: their pairs' forces in lanes, written into the slots exactly as the scalar pair loop writes
 /// them. Returns false, having written nothing, if any slot needs the scalar loop (see the top of this file).
 template <int W>
-[[gnu::always_inline]] inline bool bonded_pairs_in_lanes(const PairLoopArrays3& a, std::size_t k) {
+[[gnu::always_inline]] inline bool bonded_pairs_in_lanes(const PairArrays<3>& a, std::size_t k) {
     using V = typename Of<W>::V;
     using M = typename Of<W>::M;
     const Index* const I = a.first + k;

@@ -23,6 +23,12 @@ namespace rockdem::lanes {
 /// W reals (V) and W 64-bit integers (M: masks, all bits set for true), as GCC vector extensions.
 template <int W>
 struct Of;
+/// 2 lanes: one SSE2 register, in every x86-64 build (the quaternion update, the per-component damping).
+template <>
+struct Of<2> {
+    typedef real V __attribute__((vector_size(16)));
+    typedef std::int64_t M __attribute__((vector_size(16)));
+};
 template <>
 struct Of<4> {
     typedef real V __attribute__((vector_size(32)));
@@ -83,9 +89,6 @@ template <int W, typename F>
 [[gnu::always_inline]] inline typename Of<W>::V lanes_of(F f) {
     return lanes_of<W>(f, std::make_index_sequence<W>{});
 }
-/// Two reals: half of a 4-lane register.
-typedef real Half __attribute__((vector_size(16)));
-
 /// Rows p[at(l)] of a Vec3 array, one per lane. 4 lanes: (x, y) of a row is one 16-byte load, rows 0 and 2 and
 /// rows 1 and 3 share a register, and two interleaves give the x and the y lanes (7 instructions for 8 values,
 /// where one load and one insert per value took 12).
@@ -94,9 +97,9 @@ template <int W, typename At>
     using V = typename Of<W>::V;
     const V z = lanes_of<W>([&](int l) { return p[at(l)][2]; });
     if constexpr (W == 4) {
-        Half r0, r1, r2, r3;
-        std::memcpy(&r0, p[at(0)].c.data(), sizeof(Half)), std::memcpy(&r1, p[at(1)].c.data(), sizeof(Half));
-        std::memcpy(&r2, p[at(2)].c.data(), sizeof(Half)), std::memcpy(&r3, p[at(3)].c.data(), sizeof(Half));
+        Of<2>::V r0, r1, r2, r3;
+        std::memcpy(&r0, p[at(0)].c.data(), sizeof(Of<2>::V)), std::memcpy(&r1, p[at(1)].c.data(), sizeof(Of<2>::V));
+        std::memcpy(&r2, p[at(2)].c.data(), sizeof(Of<2>::V)), std::memcpy(&r3, p[at(3)].c.data(), sizeof(Of<2>::V));
         const V rows02 = __builtin_shufflevector(r0, r2, 0, 1, 2, 3);  // x0 y0 x2 y2
         const V rows13 = __builtin_shufflevector(r1, r3, 0, 1, 2, 3);  // x1 y1 x3 y3
         return {__builtin_shufflevector(rows02, rows13, 0, 4, 2, 6), __builtin_shufflevector(rows02, rows13, 1, 5, 3, 7), z};
@@ -112,10 +115,10 @@ template <int W>
         using V = typename Of<W>::V;
         const V xy02 = __builtin_shufflevector(a.x, a.y, 0, 4, 2, 6);  // x0 y0 x2 y2
         const V xy13 = __builtin_shufflevector(a.x, a.y, 1, 5, 3, 7);  // x1 y1 x3 y3
-        const Half h0 = __builtin_shufflevector(xy02, xy02, 0, 1), h1 = __builtin_shufflevector(xy13, xy13, 0, 1);
-        const Half h2 = __builtin_shufflevector(xy02, xy02, 2, 3), h3 = __builtin_shufflevector(xy13, xy13, 2, 3);
-        std::memcpy(&p[k][0], &h0, sizeof(Half)), std::memcpy(&p[k + 1][0], &h1, sizeof(Half));
-        std::memcpy(&p[k + 2][0], &h2, sizeof(Half)), std::memcpy(&p[k + 3][0], &h3, sizeof(Half));
+        const Of<2>::V h0 = __builtin_shufflevector(xy02, xy02, 0, 1), h1 = __builtin_shufflevector(xy13, xy13, 0, 1);
+        const Of<2>::V h2 = __builtin_shufflevector(xy02, xy02, 2, 3), h3 = __builtin_shufflevector(xy13, xy13, 2, 3);
+        std::memcpy(&p[k][0], &h0, sizeof(Of<2>::V)), std::memcpy(&p[k + 1][0], &h1, sizeof(Of<2>::V));
+        std::memcpy(&p[k + 2][0], &h2, sizeof(Of<2>::V)), std::memcpy(&p[k + 3][0], &h3, sizeof(Of<2>::V));
         for (int l = 0; l < W; ++l) p[k + std::size_t(l)][2] = a.z[l];
     } else {
         for (int l = 0; l < W; ++l) p[k + std::size_t(l)] = Vec3{{a.x[l], a.y[l], a.z[l]}};
@@ -145,5 +148,13 @@ template <int W>
 }
 
 }  // namespace rockdem::lanes
+
+namespace rockdem {
+/// Two reals in one SSE2 register and the matching 64-bit integer lanes, for the places written in two lanes by
+/// hand with the scalar formula's bits: the quaternion update and the per-component damping, where the compiler's
+/// own vectorisation spent shuffles and branches.
+using Lanes2 = lanes::Of<2>::V;
+using LaneBits2 = lanes::Of<2>::M;
+}  // namespace rockdem
 
 #pragma GCC diagnostic pop

@@ -69,12 +69,6 @@ using Spin = std::conditional_t<D == 2, real, Vec3>;
 template <int D>
 using Tangential = std::conditional_t<D == 2, real, Vec3>;
 
-/// Two reals in one SSE2 register (a GCC vector extension) and the matching 64-bit integer lanes, for masks and
-/// bit operations. For the few places written in lanes by hand with the scalar formula's bits: the quaternion
-/// update and the per-component damping, where the compiler's own vectorisation spent shuffles and branches.
-using Lanes2 = real __attribute__((vector_size(16)));
-using LaneBits2 = std::int64_t __attribute__((vector_size(16)));
-
 inline real norm(real a) { return std::abs(a); }
 inline real norm2(real a) { return a * a; }
 inline real dot(real a, real b) { return a * b; }

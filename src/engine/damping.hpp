@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "core/lanes.hpp"
 #include "core/vec.hpp"
 
 namespace rockdem {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "core/lanes.hpp"
 #include "core/vec.hpp"
 #include "engine/damping.hpp"
 #include "model/contact_list.hpp"

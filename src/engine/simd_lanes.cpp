@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cstdlib>
 #include <stdexcept>
+#include <string>
 
 #include <fmt/format.h>
 
@@ -19,11 +20,11 @@ namespace {
 constexpr std::size_t kPrefetchSlots = 16;
 
 template <int W>
-[[gnu::always_inline]] inline std::size_t run_groups(const PairLoopArrays3& arrays, std::size_t begin,
+[[gnu::always_inline]] inline std::size_t run_groups(const PairArrays<3>& arrays, std::size_t begin,
                                                      std::size_t groups, std::size_t* fallback) {
     // A local copy: the caller's may be changed by any store of a state byte (a char may alias anything), and the
     // compiler would load the pointers again for every group.
-    const PairLoopArrays3 a = arrays;
+    const PairArrays<3> a = arrays;
     std::size_t handed_back = 0;
     const std::size_t count = std::size_t(a.count);
     for (std::size_t g = 0; g < groups; ++g) {
@@ -42,11 +43,11 @@ template <int W>
 #define ROCKDEM_HAS_SIMD_LANES 1
 // The instruction sets as target attributes: the rest of the program stays baseline x86-64. No "fma": the lanes
 // must round as the scalar code does (the build also says -ffp-contract=off).
-[[gnu::target("avx2")]] std::size_t run_avx2(const PairLoopArrays3& a, std::size_t begin, std::size_t groups,
+[[gnu::target("avx2")]] std::size_t run_avx2(const PairArrays<3>& a, std::size_t begin, std::size_t groups,
                                              std::size_t* fallback) {
     return run_groups<4>(a, begin, groups, fallback);
 }
-[[gnu::target("avx512f")]] std::size_t run_avx512(const PairLoopArrays3& a, std::size_t begin, std::size_t groups,
+[[gnu::target("avx512f")]] std::size_t run_avx512(const PairArrays<3>& a, std::size_t begin, std::size_t groups,
                                                   std::size_t* fallback) {
     return run_groups<8>(a, begin, groups, fallback);
 }
@@ -67,14 +68,18 @@ bool supported(SimdLanes lanes) {
 #endif
 }
 
+/// std::invalid_argument naming `what` if this processor lacks the lanes.
+SimdLanes require_supported(SimdLanes lanes, const std::string& what) {
+    if (!supported(lanes))
+        throw std::invalid_argument(fmt::format("{}: this processor has no {}", what, simd_lanes_name(lanes)));
+    return lanes;
+}
+
 SimdLanes lanes_from_environment() {
     const char* name = std::getenv("ROCKDEM_SIMD_LANES");
     if (!name || !*name) return best_simd_lanes();
-    const SimdLanes lanes = parse_simd_lanes(name, "environment variable ROCKDEM_SIMD_LANES");
-    if (!supported(lanes))
-        throw std::invalid_argument(fmt::format("environment variable ROCKDEM_SIMD_LANES={}: this processor has no {}",
-                                                name, name));
-    return lanes;
+    const std::string what = "environment variable ROCKDEM_SIMD_LANES";
+    return require_supported(parse_simd_lanes(name, what), what + "=" + name);
 }
 
 std::atomic<int> chosen{-1};
@@ -99,9 +104,7 @@ SimdLanes simd_lanes() {
 }
 
 void set_simd_lanes(SimdLanes lanes) {
-    if (!supported(lanes))
-        throw std::invalid_argument(fmt::format("pair lanes {}: this processor has none", simd_lanes_name(lanes)));
-    chosen.store(int(lanes), std::memory_order_relaxed);
+    chosen.store(int(require_supported(lanes, "set_simd_lanes")), std::memory_order_relaxed);
 }
 
 SimdLanesKernel simd_lanes_kernel(SimdLanes lanes) {

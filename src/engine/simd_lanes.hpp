@@ -17,7 +17,7 @@ struct SimdLanesKernel {
     /// `groups` groups of `width` slots from slot `begin` on; the first slot of each group that the
     /// lanes handed back (see bonded_pairs_in_lanes) goes into `fallback`, and their count is returned.
     int width = 1;  ///< 1: none, the scalar pair loop only
-    std::size_t (*run)(const PairLoopArrays3& a, std::size_t begin, std::size_t groups, std::size_t* fallback) = nullptr;
+    std::size_t (*run)(const PairArrays<3>& a, std::size_t begin, std::size_t groups, std::size_t* fallback) = nullptr;
 };
 
 /// The lanes used unless told otherwise: AVX2 where the processor has it (faster than AVX-512 where measured),

@@ -773,29 +773,21 @@ bool World<D>::closest_point_on_primitive(Index q, const Vec<D>& x, ClosestPoint
 }
 
 template <int D>
-long World<D>::compute_pair_forces(std::size_t begin, std::size_t end) {
-    // The arrays through plain pointers, read once: through the vectors the compiler must assume that a
-    // store into one contact array may change another vector's data pointer, and loads them all again for
-    // every pair (9% of the 2D loop's instructions). Same operations, same bits.
-    const Vec<D>* const x = particles.position.data();
-    const Vec<D>* const v = particles.velocity.data();
-    const Spin<D>* const w = particles.angular_velocity.data();
-    const real* const r = particles.radius.data();
-    const Index* const first = contacts.i.data();
-    const Index* const second = contacts.j.data();
-    const std::int32_t* const pair = contacts.pair.data();
-    const real* const bond_length = contacts.bond_length.data();
-    const float* const strength_factor = contacts.bond_strength_factor.data();
-    std::uint8_t* const state = contacts.state.data();
-    Tangential<D>* const spring = contacts.shear_displacement.data();
-    real* const normal_force = contacts.normal_force.data();
-    PairLoad<D>* const load = contacts.load.data();
-    const ContactParams* const params = &interactions.by_pair_index(0);
-    std::uint8_t* const break_mode = break_mode_.data();
-    real* const break_normal_force = break_normal_force_.data();
-    real* const break_shear_force = break_shear_force_.data();
-    const real dt = dt_;
-    const std::size_t count = contacts.size();
+PairArrays<D> World<D>::pair_arrays() {
+    return {particles.position.data(), particles.velocity.data(), particles.angular_velocity.data(),
+            particles.radius.data(), contacts.i.data(), contacts.j.data(), contacts.pair.data(),
+            contacts.bond_length.data(), contacts.bond_strength_factor.data(), contacts.state.data(),
+            contacts.shear_displacement.data(), contacts.normal_force.data(), contacts.load.data(),
+            break_mode_.data(), break_normal_force_.data(), break_shear_force_.data(), &interactions.by_pair_index(0),
+            dt_, long(contacts.size())};
+}
+
+template <int D>
+long World<D>::compute_pair_forces(const PairArrays<D>& arrays, std::size_t begin, std::size_t end) {
+    // A local copy: the caller's may be changed by any store of a state byte (a char may alias anything).
+    const auto [x, v, w, r, first, second, pair, bond_length, strength_factor, state, spring, normal_force, load,
+                break_mode, break_normal_force, break_shear_force, params, dt, slots] = arrays;
+    const std::size_t count = std::size_t(slots);
     long breaks = 0;
     for (std::size_t k = begin; k < end; ++k) {
         if (k + kPrefetchPairs < count) {  // the second particle of a pair further on: its rows lie anywhere
@@ -851,7 +843,8 @@ long World<D>::compute_pair_forces(std::size_t begin, std::size_t end) {
 
 template <int D>
 void World<D>::compute_contact_forces() {
-    const long count = long(contacts.size());
+    const PairArrays<D> arrays = pair_arrays();
+    const long count = arrays.count;
     long breaks = 0;
     if constexpr (D == 3) {
         // The common case in SIMD lanes where the processor has them (contact/bonded_pairs_in_lanes.hpp): groups
@@ -859,12 +852,6 @@ void World<D>::compute_contact_forces() {
         // same bits either way.
         const SimdLanesKernel lanes = simd_lanes_kernel(simd_lanes());
         if (lanes.width > 1) {
-            const PairLoopArrays3 arrays{particles.position.data(), particles.velocity.data(),
-                                         particles.angular_velocity.data(), particles.radius.data(), contacts.i.data(),
-                                         contacts.j.data(), contacts.pair.data(), contacts.bond_length.data(),
-                                         contacts.bond_strength_factor.data(), contacts.state.data(),
-                                         contacts.shear_displacement.data(), contacts.normal_force.data(),
-                                         contacts.load.data(), &interactions.by_pair_index(0), dt_, count};
             const long width = lanes.width, groups = count / width;
             constexpr long kGroupsPerChunk = 64;
             const long chunks = (groups + kGroupsPerChunk - 1) / kGroupsPerChunk;
@@ -875,10 +862,10 @@ void World<D>::compute_contact_forces() {
                 const long first_group = c * kGroupsPerChunk;
                 const std::size_t n = lanes.run(arrays, std::size_t(first_group * width),
                                                 std::size_t(std::min(kGroupsPerChunk, groups - first_group)), handed_back);
-                for (std::size_t h = 0; h < n; ++h) breaks += compute_pair_forces(handed_back[h], handed_back[h] + std::size_t(width));
+                for (std::size_t h = 0; h < n; ++h) breaks += compute_pair_forces(arrays, handed_back[h], handed_back[h] + std::size_t(width));
                 groups_handed_back += long(n);
             }
-            breaks += compute_pair_forces(std::size_t(groups * width), std::size_t(count));  // the last few
+            breaks += compute_pair_forces(arrays, std::size_t(groups * width), std::size_t(count));  // the last few
             breaks_this_step_ = breaks;
             lane_groups_ += groups, lane_groups_handed_back_ += groups_handed_back;
             return;
@@ -889,7 +876,8 @@ void World<D>::compute_contact_forces() {
     const long blocks = (count + kSlotsPerBlock - 1) / kSlotsPerBlock;
 #pragma omp parallel for schedule(static) reduction(+ : breaks) if (count >= kMinParallelItems)
     for (long b = 0; b < blocks; ++b)
-        breaks += compute_pair_forces(std::size_t(b * kSlotsPerBlock), std::size_t(std::min(count, (b + 1) * kSlotsPerBlock)));
+        breaks += compute_pair_forces(arrays, std::size_t(b * kSlotsPerBlock),
+                                      std::size_t(std::min(count, (b + 1) * kSlotsPerBlock)));
     breaks_this_step_ = breaks;
 }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "contact/contact_law.hpp"
+#include "contact/pair_arrays.hpp"
 #include "core/vec.hpp"
 #include "engine/damping.hpp"
 #include "engine/integration.hpp"
@@ -154,7 +155,9 @@ private:
     void begin_step();
     void update_neighbour_list(bool force_rebuild = false);
     void compute_contact_forces();
-    long compute_pair_forces(std::size_t begin, std::size_t end);  ///< slots [begin, end), the reference law; breaks
+    /// Slots [begin, end) by the reference law; returns how many bonds broke.
+    long compute_pair_forces(const PairArrays<D>& arrays, std::size_t begin, std::size_t end);
+    PairArrays<D> pair_arrays();  ///< the pointers of the pair loop
     void compute_wall_contact_forces();
     void compute_wall_contacts_of_particle(Index p);
     void collect_breakage_events();

@@ -333,10 +333,12 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
     s["wall_seconds"] = wall_seconds;
     s["threads"] = thread_count();
     // The instruction set of the 3D pair loop's lanes (the same bits whichever), and how much of the list they took.
-    s["simd_lanes"] = D == 3 ? simd_lanes_name(simd_lanes()) : "scalar";
     if constexpr (D == 3) {
+        s["simd_lanes"] = simd_lanes_name(simd_lanes());
         s["pair_lane_groups"] = world.pair_lane_groups();
         s["pair_lane_groups_handed_back"] = world.pair_lane_groups_handed_back();
+    } else {
+        s["simd_lanes"] = "scalar";
     }
     s["particle_steps_per_second"] = wall_seconds > 0 ? double(world.particles.size()) * double(done - done_at_start) / wall_seconds : 0.0;
     // The stepping without this run's first step (which builds the neighbour list): what bench/peers times.

@@ -8,16 +8,14 @@
 #include "neighbour/cell_grid.hpp"
 #include "scenario/cutting.hpp"
 #include "specimen/packing.hpp"
+#include "support/same_state.hpp"
 #include "support/world_builder.hpp"
 
 using namespace rockdem;
 
 namespace {
 
-template <typename T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
-}
+using test::same_bits;
 
 /// A bonded packing of ~2,000 discs cut by a tool: contacts form, bonds break, the contact list is rebuilt.
 struct CutRun {
@@ -46,13 +44,7 @@ CutRun cutting_run(int threads, long steps, long renumber_interval = 0) {
     r.cut = std::make_unique<CuttingTest<2>>(c);
     r.cut->setup(r.world);
     r.world.prepare();
-    for (long k = 0; k < steps; ++k) {
-        r.cut->before_step(r.world);
-        const long renumbered = r.world.renumber_count();
-        r.world.step();
-        if (r.world.renumber_count() != renumbered) r.cut->renumber(r.world.renumbering());
-        r.cut->after_step(r.world);
-    }
+    test::run_steps(r.world, *r.cut, steps);
     return r;
 }
 

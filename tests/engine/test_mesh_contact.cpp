@@ -15,6 +15,7 @@
 
 #include "core/threads.hpp"
 #include "geometry/stl.hpp"
+#include "support/same_state.hpp"
 #include "support/world_builder.hpp"
 
 namespace rockdem::test {
@@ -378,11 +379,6 @@ CorrugatedRun corrugated_run(int threads) {
     }
     r.world = std::move(w);
     return r;
-}
-
-template <typename T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
 }
 
 TEST(MeshContact, OneAndTwoThreadsGiveIdenticalBits) {

@@ -4,7 +4,6 @@
 // this processor has on two, and every state array is compared byte for byte.
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <memory>
 #include <stdexcept>
 
@@ -12,16 +11,14 @@
 #include "engine/simd_lanes.hpp"
 #include "scenario/cutting.hpp"
 #include "specimen/packing.hpp"
+#include "support/same_state.hpp"
 #include "support/world_builder.hpp"
 
 using namespace rockdem;
 
 namespace {
 
-template <typename T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
-}
+using test::same_bits;
 
 struct CutRun3 {
     World<3> world;
@@ -51,13 +48,7 @@ CutRun3 wedge_cut(SimdLanes lanes, long steps, int threads) {
     r.cut = std::make_unique<CuttingTest<3>>(c);
     r.cut->setup(r.world);
     r.world.prepare();
-    for (long k = 0; k < steps; ++k) {
-        r.cut->before_step(r.world);
-        const long renumbered = r.world.renumber_count();
-        r.world.step();
-        if (r.world.renumber_count() != renumbered) r.cut->renumber(r.world.renumbering());
-        r.cut->after_step(r.world);
-    }
+    test::run_steps(r.world, *r.cut, steps);
     return r;
 }
 
@@ -88,24 +79,11 @@ TEST(SimdLanes, EveryInstructionSetGivesTheScalarBits) {
         // Both ways through the lanes are taken: groups computed in lanes, groups handed back to the scalar law.
         EXPECT_GT(b.pair_lane_groups(), 2 * b.pair_lane_groups_handed_back());
         EXPECT_GT(b.pair_lane_groups_handed_back(), 0);
-        EXPECT_EQ(a.broken_bond_count(), b.broken_bond_count());
-        EXPECT_EQ(a.neighbour_rebuilds(), b.neighbour_rebuilds());
+        // Every state array, the walls, the counters and the crack log (as a restarted run is checked), and the
+        // two things that comparison leaves out: the particles' input numbers and the slots' normal forces.
+        test::expect_identical(a, b);
         EXPECT_EQ(a.particles.id, b.particles.id);
-        EXPECT_TRUE(same_bits(a.particles.position, b.particles.position));
-        EXPECT_TRUE(same_bits(a.particles.velocity, b.particles.velocity));
-        EXPECT_TRUE(same_bits(a.particles.angular_velocity, b.particles.angular_velocity));
-        EXPECT_TRUE(same_bits(a.particles.orientation, b.particles.orientation));
-        EXPECT_TRUE(same_bits(a.contacts.i, b.contacts.i));
-        EXPECT_TRUE(same_bits(a.contacts.j, b.contacts.j));
-        EXPECT_TRUE(same_bits(a.contacts.state, b.contacts.state));
-        EXPECT_TRUE(same_bits(a.contacts.shear_displacement, b.contacts.shear_displacement));
         EXPECT_TRUE(same_bits(a.contacts.normal_force, b.contacts.normal_force));
-        EXPECT_TRUE(same_bits(a.contacts.load, b.contacts.load));
-        EXPECT_EQ(std::memcmp(&a.walls[0].force, &b.walls[0].force, sizeof(Vec3)), 0);
-        for (std::size_t k = 0; k < a.broken_bonds.size() && k < b.broken_bonds.size(); ++k) {
-            EXPECT_EQ(a.broken_bonds[k].step, b.broken_bonds[k].step);
-            EXPECT_EQ(std::memcmp(&a.broken_bonds[k].normal_force, &b.broken_bonds[k].normal_force, sizeof(real)), 0);
-        }
     }
     set_simd_lanes(before);
     set_thread_count(threads_before);

@@ -17,10 +17,13 @@
 #include "io/checkpoint.hpp"
 #include "io/scenario_file.hpp"
 #include "scenario/run.hpp"
+#include "support/same_state.hpp"
 #include "support/small_scenarios.hpp"
 
 namespace rockdem {
 namespace {
+
+using test::expect_identical;
 
 namespace fs = std::filesystem;
 
@@ -97,59 +100,6 @@ void advance(Scenario& sc, long steps) {
         w.step();
         e->after_step(w);
     }
-}
-
-template <typename T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
-}
-template <typename T>
-bool same_value_bits(const T& a, const T& b) {
-    return std::memcmp(&a, &b, sizeof(T)) == 0;
-}
-
-template <int D>
-void expect_identical(const World<D>& a, const World<D>& b) {
-    EXPECT_EQ(a.step_count(), b.step_count());
-    EXPECT_TRUE(same_value_bits(a.time(), b.time()));
-    EXPECT_TRUE(same_value_bits(a.time_step(), b.time_step()));
-    EXPECT_TRUE(same_bits(a.particles.position, b.particles.position));
-    EXPECT_TRUE(same_bits(a.particles.velocity, b.particles.velocity));
-    EXPECT_TRUE(same_bits(a.particles.angular_velocity, b.particles.angular_velocity));
-    EXPECT_TRUE(same_bits(a.particles.orientation, b.particles.orientation));
-    EXPECT_TRUE(same_bits(a.particles.force, b.particles.force));
-    EXPECT_TRUE(same_bits(a.particles.torque, b.particles.torque));
-    ASSERT_EQ(a.contacts.size(), b.contacts.size());
-    EXPECT_TRUE(same_bits(a.contacts.i, b.contacts.i));
-    EXPECT_TRUE(same_bits(a.contacts.j, b.contacts.j));
-    EXPECT_TRUE(same_bits(a.contacts.state, b.contacts.state));
-    EXPECT_TRUE(same_bits(a.contacts.load, b.contacts.load));
-    EXPECT_TRUE(same_bits(a.contacts.shear_displacement, b.contacts.shear_displacement));
-    ASSERT_EQ(a.wall_contacts.size(), b.wall_contacts.size());
-    EXPECT_TRUE(same_bits(a.wall_contacts.load, b.wall_contacts.load));
-    EXPECT_TRUE(same_bits(a.wall_contacts.shear_displacement, b.wall_contacts.shear_displacement));
-    ASSERT_EQ(a.walls.size(), b.walls.size());
-    for (std::size_t k = 0; k < a.walls.size(); ++k) {
-        EXPECT_TRUE(same_value_bits(a.walls[k].force, b.walls[k].force));
-        EXPECT_TRUE(same_value_bits(a.walls[k].displacement, b.walls[k].displacement));
-        EXPECT_TRUE(same_value_bits(a.walls[k].work, b.walls[k].work));
-    }
-    for (std::size_t q = 0; q < a.primitives.size(); ++q)
-        EXPECT_TRUE(same_value_bits(a.primitives[q].vertex, b.primitives[q].vertex));
-    const real ka = a.kinetic_energy(), kb = b.kinetic_energy();
-    EXPECT_TRUE(same_value_bits(ka, kb));
-    EXPECT_EQ(a.neighbour_rebuilds(), b.neighbour_rebuilds());
-    ASSERT_EQ(a.broken_bonds.size(), b.broken_bonds.size());
-    for (std::size_t k = 0; k < a.broken_bonds.size(); ++k) {
-        const auto &x = a.broken_bonds[k], &y = b.broken_bonds[k];
-        EXPECT_EQ(x.step, y.step);
-        EXPECT_EQ(x.i, y.i);
-        EXPECT_EQ(x.j, y.j);
-        EXPECT_EQ(x.mode, y.mode);
-        EXPECT_TRUE(same_value_bits(x.normal_force, y.normal_force));
-        EXPECT_TRUE(same_value_bits(x.point, y.point));
-    }
-    EXPECT_EQ(a.notices, b.notices);
 }
 
 /// 2N steps straight, against N steps + checkpoint + a fresh scenario + load + N steps.
