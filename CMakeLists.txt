@@ -24,7 +24,7 @@ include(cmake/Warnings.cmake)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   add_compile_options(-fno-math-errno -fno-trapping-math)
   # With -ffp-contract=off (cmake/Warnings.cmake) the wider instructions compute the same bits: the
-  # benchmark's state hashes are identical to the portable build's (docs/performance.md).
+  # benchmark's state hashes are identical to the portable build's (docs/performance.md, "How to measure").
   if(ROCKDEM_NATIVE)
     add_compile_options(-march=native)
   endif()

@@ -10,6 +10,6 @@ target_link_libraries(rockdem_bench PRIVATE rockdem::core benchmark::benchmark)
 target_include_directories(rockdem_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 rockdem_set_warnings(rockdem_bench)
 
-# rockdem_ceiling: this machine's memory bandwidth and arithmetic rates (docs/performance.md, "The ceiling").
+# rockdem_ceiling: this machine's memory bandwidth and arithmetic rates (docs/performance.md, "Where the time goes and the ceiling").
 add_executable(rockdem_ceiling ceiling.cpp)
 rockdem_set_warnings(rockdem_ceiling)

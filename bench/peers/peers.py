@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Side-by-side benchmark of rockdem and the peer DEM codes (ESyS-Particle, YADE, LAMMPS, LIGGGHTS).
 
-Standard library only. Called by bench/peers/run_peers.sh; see docs/performance.md ("Side by side with
-the peers") and ../shared/PEERS.md for the set-up each peer gets.
+Standard library only. Called by bench/peers/run_peers.sh; see docs/performance.md ("How to measure",
+"Against the peers") and ../shared/PEERS.md for the set-up each peer gets.
 
   peers.py specimens WORK ROCKDEM        build the shared specimens once (rockdem packs the cells)
   peers.py run WORK ROCKDEM [--quick] [--cases A2k,B49k] [--codes rockdem,lammps] [--runs N] [--runs-1m N]

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # rockdem side by side with the peer DEM codes from Debian (ESyS-Particle, YADE, LAMMPS, LIGGGHTS) on the
 # same specimens, the same time step and the same platen loading; see docs/performance.md
-# ("Side by side with the peers") and bench/peers/peers.py.
+# ("How to measure", "Against the peers") and bench/peers/peers.py.
 #   bench/peers/run_peers.sh                         # install, build, specimens, every case, 3 runs each
 #   bench/peers/run_peers.sh --quick                 # 1 run each, fewer steps (development)
 #   bench/peers/run_peers.sh --cases A2k,B49k        # a subset of A2k, A96k, B49k, M1

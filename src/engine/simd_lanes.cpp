@@ -88,7 +88,7 @@ std::atomic<int> chosen{-1};
 
 SimdLanes best_simd_lanes() {
     // AVX2 before AVX-512: on the development machine (AMD Zen 5) the 8 lanes ran the 3D bench 22% slower than
-    // the 4 (docs/performance.md). Both give the same bits.
+    // the 4 (docs/performance.md, "SIMD lanes"). Both give the same bits.
     if (supported(SimdLanes::Avx2)) return SimdLanes::Avx2;
     if (supported(SimdLanes::Avx512)) return SimdLanes::Avx512;
     return SimdLanes::Scalar;
