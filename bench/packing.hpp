@@ -14,7 +14,7 @@
 // the period are simply not neighbours any more). A drop that would come to rest with its top above
 // `height` is discarded, and the deposition stops after `max_consecutive_rejects` discards in a row.
 //
-// Solid fractions (see docs/performance_log.md, "The specimens"): about 0.80-0.82 in 2D and 0.57-0.58 in 3D; loose in 3D
+// Solid fractions (see docs/performance.md, "The cases"): about 0.80-0.82 in 2D and 0.57-0.58 in 3D; loose in 3D
 // compared with a compacted specimen (0.62-0.64), but bonded by construction.
 //
 // Vertical axis: y in 2D, z in 3D. 2D centres are stored with z = 0.
