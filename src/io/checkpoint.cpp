@@ -1,5 +1,6 @@
 #include "io/checkpoint.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -44,22 +45,53 @@ void write_list(CheckpointWriter& o, const ContactList<D>& c) {
     o.array(c.shear_displacement), o.array(c.normal_force), o.array(c.load);
 }
 
-/// A contact list; `j_limit`: the number of particles (particle pairs) or of primitives (wall pairs).
-template <int D>
-ContactList<D> read_list(CheckpointReader& in, const char* what, Index particles, Index j_limit, int pair_limit) {
+/// A contact list, checked: every index in range, each pair once and in the list's order ((i, j) ascending,
+/// i < j for particle pairs), the material pair that of its two ends, and every number finite and in range.
+/// `material_of_j`: the material of partner j (a particle, or a wall primitive's wall).
+template <int D, typename MaterialOfJ>
+ContactList<D> read_list(CheckpointReader& in, const char* what, const World<D>& w, Index j_limit, bool particle_pairs,
+                         MaterialOfJ material_of_j) {
+    using R = CheckpointReader;
     ContactList<D> c;
+    const Index particles = w.particles.size();
     const std::uint64_t n = in.count(what, 15);
     in.array(c.i, what, n), in.array(c.j, what, n), in.array(c.pair, what, n), in.array(c.state, what, n);
     in.array(c.bond_length, what, n), in.array(c.bond_strength_factor, what, n);
     in.array(c.shear_displacement, what, n), in.array(c.normal_force, what, n);
     in.array(c.load, what, n);
-    for (std::size_t k = 0; k < c.size(); ++k)
-        if (c.i[k] < 0 || c.i[k] >= particles || c.j[k] < 0 || c.j[k] >= j_limit || c.pair[k] < 0 || c.pair[k] >= pair_limit)
-            in.fail(fmt::format("{}: entry {} refers to a particle, partner or material pair that does not exist", what, k));
-    for (std::size_t k = 0; k < c.size(); ++k)
-        if (!(c.bond_strength_factor[k] >= 0.0f) || !std::isfinite(c.bond_strength_factor[k]))
-            in.fail(fmt::format("{}: entry {} has a bond strength factor {} (must be finite and >= 0)", what, k,
-                                c.bond_strength_factor[k]));
+    const std::string field = std::string(particle_pairs ? "contacts" : "wall_contacts");
+    auto f = [&](const char* name) { return field + "." + name; };
+    for (std::size_t k = 0; k < c.size(); ++k) {
+        const long e = long(k);
+        if (c.i[k] < 0 || c.i[k] >= particles)
+            in.refuse(f("i"), "contact", e, fmt::format("particle {} is outside [0, {}]", c.i[k], particles - 1));
+        if (c.j[k] < 0 || c.j[k] >= j_limit)
+            in.refuse(f("j"), "contact", e,
+                      fmt::format("{} {} is outside [0, {}]", particle_pairs ? "particle" : "wall primitive", c.j[k], j_limit - 1));
+        if (particle_pairs && c.i[k] >= c.j[k])
+            in.refuse(f("j"), "contact", e, fmt::format("the pair ({}, {}) is not ordered i < j, as the list requires", c.i[k], c.j[k]));
+        if (k > 0 && !(c.i[k - 1] < c.i[k] || (c.i[k - 1] == c.i[k] && c.j[k - 1] < c.j[k])))
+            in.refuse(f("i"), "contact", e, fmt::format("the pair ({}, {}) does not follow ({}, {}): the list is sorted by (i, j), each pair once",
+                                                        c.i[k], c.j[k], c.i[k - 1], c.j[k - 1]));
+        const int pair = w.interactions.pair_index(w.particles.material[c.i[k]], material_of_j(c.j[k]));
+        if (c.pair[k] != pair)
+            in.refuse(f("pair"), "contact", e, fmt::format("material pair {} where its two ends' materials give {}", c.pair[k], pair));
+        if (c.state[k] > (kBonded | kFresh | kTouching))
+            in.refuse(f("state"), "contact", e, fmt::format("state bits {} are outside [0, 7]", int(c.state[k])));
+        in.check(c.bond_length[k], f("bond_length").c_str(), "contact", e,
+                 c.bonded(k) ? R::Range{0, R::kMaxMagnitude, "m", true} : R::Range{0, R::kMaxMagnitude, "m"});
+        in.check(c.bond_strength_factor[k], f("bond_strength_factor").c_str(), "contact", e, R::non_negative(""));
+        in.check_components(c.shear_displacement[k], f("shear_displacement").c_str(), "contact", e, R::finite("m"));
+        in.check(c.normal_force[k], f("normal_force").c_str(), "contact", e, R::finite(D == 2 ? "N/m" : "N"));
+        const auto& load = c.load[k];
+        in.check_components(load.force, f("force").c_str(), "contact", e, R::finite(D == 2 ? "N/m" : "N"));
+        if constexpr (D == 2) {
+            for (real t : load.torque) in.check(t, f("torque").c_str(), "contact", e, R::finite("N m/m"));
+        } else {
+            in.check_components(load.moment, f("moment").c_str(), "contact", e, R::finite("N"));
+            for (real a : load.arm) in.check(a, f("arm").c_str(), "contact", e, R::magnitude("m"));
+        }
+    }
     return c;
 }
 
@@ -68,6 +100,7 @@ ContactList<D> read_list(CheckpointReader& in, const char* what, Index particles
 /// The one place that reads and writes World's private state (a friend of World).
 template <int D>
 struct CheckpointAccess {
+
     static void save(CheckpointWriter& o, const World<D>& w) {
         o.tag("WRLD");
         o.value(w.time_), o.value(w.step_), o.value(w.dt_), o.value(w.skin_), o.value<std::int64_t>(w.rebuilds_);
@@ -103,16 +136,32 @@ struct CheckpointAccess {
         o.array(w.kinetic_energy_h_);
     }
 
-    /// Reads into `w` (a copy of the world built from the scenario; the caller swaps it in when all is read).
-    static void load(CheckpointReader& in, World<D>& w) {
+    /// Reads into `w` (a copy of `scenario`, the world built from the scenario; the caller swaps it in when all
+    /// is read), checking every value as the scenario reader checks its own: finite and in range, every index
+    /// in range, and what the set-up fixes (each particle's radius, mass, inertia, material, constraint,
+    /// rotation lock and initial position, the skin, a fixed time step) the same as the scenario's.
+    static void load(CheckpointReader& in, World<D>& w, const World<D>& scenario) {
+        using R = CheckpointReader;
+        const char* force_unit = D == 2 ? "N/m" : "N";
+        const char* moment_unit = D == 2 ? "N m/m" : "N m";
         in.tag("WRLD");
         const Index n = w.particles.size();
         const std::uint64_t un = std::uint64_t(n);
-        const int pair_limit = w.interactions.material_count() * w.interactions.material_count();
         in.value(w.time_), in.value(w.step_), in.value(w.dt_), in.value(w.skin_);
         w.rebuilds_ = long(in.value<std::int64_t>());
-        if (w.step_ < 0 || !(w.dt_ > 0) || !std::isfinite(w.time_) || !(w.skin_ >= 0))
-            in.fail("the time, step, time step or skin is out of range");
+        in.check(w.time_, "time", nullptr, -1, R::non_negative("s"));
+        if (w.step_ < 0) in.refuse("step", nullptr, -1, fmt::format("{} is below 0", w.step_));
+        if (w.rebuilds_ < 0) in.refuse("neighbour_rebuilds", nullptr, -1, fmt::format("{} is below 0", w.rebuilds_));
+        // The time step: a fixed one is the scenario's; the automatic one only ever shrinks from its start.
+        if (scenario.settings.auto_time_step)
+            in.check(w.dt_, "time_step", nullptr, -1, R::Range{0, scenario.dt_, "s (the automatic step at the start)", true});
+        else if (w.dt_ != scenario.dt_)
+            in.refuse("time_step", nullptr, -1, fmt::format("{:g} s where the scenario's fixed time step is {:g} s", w.dt_, scenario.dt_));
+        if (!(w.time_ + w.dt_ > w.time_))
+            in.refuse("time_step", nullptr, -1, fmt::format("{:g} s does not advance the time {:g} s", w.dt_, w.time_));
+        if (w.skin_ != scenario.skin_)
+            in.refuse("skin", nullptr, -1, fmt::format("{:g} m where the scenario's is {:g} m", w.skin_, scenario.skin_));
+
         auto& p = w.particles;
         in.array(p.position, "positions", un), in.array(p.velocity, "velocities", un);
         in.array(p.angular_velocity, "angular velocities", un), in.array(p.orientation, "orientations", un);
@@ -121,58 +170,123 @@ struct CheckpointAccess {
         in.array(p.rotation_locked, "rotation locks", un), in.array(p.prescribed_velocity, "prescribed velocities", un);
         in.array(p.force, "forces", un), in.array(p.torque, "torques", un);
         in.array(p.initial_position, "initial positions", un), in.array(p.id, "particle numbers", un);
-        if (!inverse_permutation(p.id)) in.fail("the particle numbers are not each of 0..n-1 once");
+        const std::optional<std::vector<Index>> index_of_id = inverse_permutation(p.id);
+        if (!index_of_id) in.refuse("particles.id", nullptr, -1, "the particle numbers are not each of 0..n-1 once");
+        in.check_each(p.position, "particles.position", "particle", R::magnitude("m"));
+        in.check_each(p.velocity, "particles.velocity", "particle", R::magnitude("m/s"));
+        in.check_each(p.angular_velocity, "particles.angular_velocity", "particle", R::finite("rad/s"));
+        in.check_each(p.radius, "particles.radius", "particle", R::Range{0, R::kMaxMagnitude, "m", true});
+        in.check_each(p.mass, "particles.mass", "particle", R::positive(D == 2 ? "kg/m" : "kg"));
+        in.check_each(p.inertia, "particles.inertia", "particle", R::positive(D == 2 ? "kg m^2/m" : "kg m^2"));
+        in.check_each(p.prescribed_velocity, "particles.prescribed_velocity", "particle", R::magnitude("m/s"));
+        in.check_each(p.force, "particles.force", "particle", R::finite(force_unit));
+        in.check_each(p.torque, "particles.torque", "particle", R::finite(moment_unit));
+        in.check_each(p.initial_position, "particles.initial_position", "particle", R::magnitude("m"));
+        const std::vector<Index> scenario_index = scenario.index_of_id();
+        for (Index k = 0; k < n; ++k) {
+            if constexpr (D == 2) {
+                in.check(p.orientation[k], "particles.orientation", "particle", k, R::finite("rad"));
+            } else {
+                in.check_components(p.orientation[k], "particles.orientation", "particle", k, R::Range{-1 - 1e-6, 1 + 1e-6, ""});
+                const auto& q = p.orientation[k];
+                const real norm_q = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+                if (!(std::abs(norm_q - 1) <= 1e-6))
+                    in.refuse("particles.orientation", "particle", k, fmt::format("the quaternion's norm {:.9g} is not 1 (within 1e-6)", norm_q));
+            }
+            if (p.material[k] < 0 || p.material[k] >= Index(w.materials.size()))
+                in.refuse("particles.material", "particle", k, fmt::format("material {} is outside [0, {}]", p.material[k], w.materials.size() - 1));
+            if (std::uint8_t(p.constraint[k]) > 2)
+                in.refuse("particles.constraint", "particle", k, fmt::format("constraint {} is outside [0, 2]", int(p.constraint[k])));
+            if (p.rotation_locked[k] > 1)
+                in.refuse("particles.rotation_locked", "particle", k, fmt::format("{} is neither 0 nor 1", int(p.rotation_locked[k])));
+            // What the set-up fixes: the same as the scenario's particle of the same input number.
+            const Index s = scenario_index[std::size_t(p.id[k])];
+            const auto& sp = scenario.particles;
+            auto same = [&](bool equal, const char* field, const std::string& mine, const std::string& theirs) {
+                if (!equal)
+                    in.refuse(field, "particle", k, fmt::format("{} where the scenario's particle {} (input number) has {}", mine, p.id[k], theirs));
+            };
+            same(p.radius[k] == sp.radius[s], "particles.radius", fmt::format("{:g} m", p.radius[k]), fmt::format("{:g} m", sp.radius[s]));
+            same(p.mass[k] == sp.mass[s], "particles.mass", fmt::format("{:g}", p.mass[k]), fmt::format("{:g}", sp.mass[s]));
+            same(p.inertia[k] == sp.inertia[s], "particles.inertia", fmt::format("{:g}", p.inertia[k]), fmt::format("{:g}", sp.inertia[s]));
+            same(p.material[k] == sp.material[s], "particles.material", fmt::format("material {}", p.material[k]), fmt::format("{}", sp.material[s]));
+            same(p.constraint[k] == sp.constraint[s], "particles.constraint", fmt::format("constraint {}", int(p.constraint[k])),
+                 fmt::format("{}", int(sp.constraint[s])));
+            same(p.rotation_locked[k] == sp.rotation_locked[s], "particles.rotation_locked", fmt::format("{}", int(p.rotation_locked[k])),
+                 fmt::format("{}", int(sp.rotation_locked[s])));
+            same(p.initial_position[k] == sp.initial_position[s], "particles.initial_position", "another initial position",
+                 "another");
+        }
         w.renumber_count_ = long(in.value<std::int64_t>());
         w.last_renumber_step_ = long(in.value<std::int64_t>());
         if (w.renumber_count_ < 0 || w.last_renumber_step_ < 0 || w.last_renumber_step_ > w.step_)
-            in.fail("the renumbering count or step is out of range");
+            in.refuse("renumberings", nullptr, -1,
+                      fmt::format("count {} or step {} is outside [0, the step {}]", w.renumber_count_, w.last_renumber_step_, w.step_));
         w.new_index_of_old_.clear();
-        for (Index k = 0; k < n; ++k)
-            if (p.material[k] < 0 || p.material[k] >= Index(w.materials.size()) || std::uint8_t(p.constraint[k]) > 2 ||
-                p.rotation_locked[k] > 1)
-                in.fail(fmt::format("particle {} has an unknown material or constraint", k));
-        w.contacts = read_list<D>(in, "particle contacts", n, n, pair_limit);
-        for (std::size_t k = 0; k < w.contacts.size(); ++k)
-            if (w.contacts.i[k] >= w.contacts.j[k]) in.fail("particle contacts: a pair is not ordered i < j");
+        w.contacts = read_list<D>(in, "particle contacts", w, n, true, [&](Index j) { return w.particles.material[j]; });
 
         const std::uint64_t walls = in.count("walls", 8);
         if (walls != w.walls.size())
             in.fail(fmt::format("it holds {} walls where the scenario has {}", walls, w.walls.size()));
-        for (auto& wall : w.walls) {
+        for (std::size_t k = 0; k < w.walls.size(); ++k) {
+            auto& wall = w.walls[k];
+            const long e = long(k);
             const std::string name = in.string();
             if (name != wall.name) in.fail(fmt::format("wall '{}' where the scenario has '{}'", name, wall.name));
-            const Index first = wall.first_primitive, count = wall.primitive_count;
+            const Index first = wall.first_primitive, count = wall.primitive_count, material = wall.material;
             in.value(wall.material), in.value(wall.velocity), in.value(wall.angular_velocity), in.value(wall.centre);
             in.value(wall.first_primitive), in.value(wall.primitive_count), in.value(wall.force), in.value(wall.moment);
             in.value(wall.displacement), in.value(wall.work);
-            if (wall.first_primitive != first || wall.primitive_count != count || wall.material < 0 ||
-                wall.material >= Index(w.materials.size()))
-                in.fail("wall '" + name + "' has other primitives or an unknown material");
+            if (wall.first_primitive != first || wall.primitive_count != count || wall.material != material)
+                in.refuse("walls", "wall", e, "'" + name + "' has other primitives or another material than the scenario's");
+            in.check_components(wall.velocity, "walls.velocity", "wall", e, R::magnitude("m/s"));
+            in.check_components(wall.angular_velocity, "walls.angular_velocity", "wall", e, R::finite("rad/s"));
+            in.check_components(wall.centre, "walls.centre", "wall", e, R::magnitude("m"));
+            in.check_components(wall.force, "walls.force", "wall", e, R::finite(force_unit));
+            in.check_components(wall.moment, "walls.moment", "wall", e, R::finite(moment_unit));
+            in.check_components(wall.displacement, "walls.displacement", "wall", e, R::Range{-2 * R::kMaxMagnitude, 2 * R::kMaxMagnitude, "m"});
+            in.check(wall.work, "walls.work", "wall", e, R::finite(D == 2 ? "J/m" : "J"));
         }
         const std::uint64_t prims = in.count("primitives", 8);
         if (prims != w.primitives.size())
             in.fail(fmt::format("it holds {} wall primitives where the scenario has {}", prims, w.primitives.size()));
-        for (auto& pr : w.primitives) {
+        for (std::size_t k = 0; k < w.primitives.size(); ++k) {
+            auto& pr = w.primitives[k];
+            const long e = long(k);
             const auto kind = in.value<std::uint8_t>();
             const Index wall = pr.wall;
             const auto neighbour = pr.neighbour;
             in.value(pr.vertex), in.value(pr.normal), in.value(pr.wall), in.value(pr.neighbour);
             if (kind != std::uint8_t(pr.kind) || pr.wall != wall || pr.neighbour != neighbour)
-                in.fail("a wall primitive differs from the scenario's");
+                in.refuse("primitives", "wall primitive", e, "its kind, wall or neighbours differ from the scenario's");
+            for (const auto& v : pr.vertex) in.check_components(v, "primitives.vertex", "wall primitive", e, R::magnitude("m"));
+            in.check_components(pr.normal, "primitives.normal", "wall primitive", e, R::Range{-1 - 1e-6, 1 + 1e-6, ""});
+            if (pr.kind == PrimitiveKind::Plane && !(std::abs(norm(pr.normal) - 1) <= 1e-6))
+                in.refuse("primitives.normal", "wall primitive", e, fmt::format("the plane's normal has length {:.9g}, not 1 (within 1e-6)", norm(pr.normal)));
         }
-        w.wall_contacts = read_list<D>(in, "wall contacts", n, Index(w.primitives.size()), pair_limit);
+        w.wall_contacts = read_list<D>(in, "wall contacts", w, Index(w.primitives.size()), false,
+                                       [&](Index j) { return w.walls[std::size_t(w.primitives[std::size_t(j)].wall)].material; });
         const std::uint64_t breaks = in.count("broken bonds", 8);
         w.broken_bonds.clear();
         for (std::uint64_t k = 0; k < breaks; ++k) {
-            BondBreak<D> e;
-            in.value(e.time);
-            e.step = long(in.value<std::int64_t>());
-            in.value(e.i), in.value(e.j), in.value(e.point);
+            const long e = long(k);
+            BondBreak<D> b;
+            in.value(b.time);
+            b.step = long(in.value<std::int64_t>());
+            in.value(b.i), in.value(b.j), in.value(b.point);
             const auto mode = in.value<std::uint8_t>();
-            in.value(e.normal_force), in.value(e.shear_force);
-            if (mode > 3 || e.i < 0 || e.j < 0 || e.i >= n || e.j >= n) in.fail("broken bonds: an entry is out of range");
-            e.mode = BreakMode(mode);
-            w.broken_bonds.push_back(e);
+            in.value(b.normal_force), in.value(b.shear_force);
+            in.check(b.time, "broken_bonds.time", "break", e, R::Range{0, w.time_, "s (the time)"});
+            if (b.step < 0 || b.step > w.step_)
+                in.refuse("broken_bonds.step", "break", e, fmt::format("{} is outside [0, {}] (the step)", b.step, w.step_));
+            if (b.i < 0 || b.j < 0 || b.i >= n || b.j >= n || b.i == b.j)
+                in.refuse("broken_bonds.i", "break", e, fmt::format("the pair ({}, {}) is not two particles of [0, {}]", b.i, b.j, n - 1));
+            if (mode < 1 || mode > 3) in.refuse("broken_bonds.mode", "break", e, fmt::format("{} is outside [1, 3]", int(mode)));
+            in.check_components(b.point, "broken_bonds.point", "break", e, R::magnitude("m"));
+            in.check(b.normal_force, "broken_bonds.normal_force", "break", e, R::finite(force_unit));
+            in.check(b.shear_force, "broken_bonds.shear_force", "break", e, R::finite(force_unit));
+            b.mode = BreakMode(mode);
+            w.broken_bonds.push_back(b);
         }
         const std::uint64_t notices = in.count("notices", 8);
         w.notices.clear();
@@ -181,10 +295,15 @@ struct CheckpointAccess {
         in.array(w.primitive_at_build_, "primitives at the last rebuild", w.primitives.size());
         in.array(w.clearance_, "clearances at the last rebuild", un);
         in.array(w.wall_clearance_, "wall clearances at the last rebuild", un);
-        for (Index k = 0; k < n; ++k)
-            if (!(w.clearance_[k] >= w.skin_) || !(w.wall_clearance_[k] >= w.skin_))
-                in.fail(fmt::format("particle {} has a clearance below the skin", k));
+        in.check_each(w.position_at_build_, "positions_at_rebuild", "particle", R::magnitude("m"));
+        for (std::size_t k = 0; k < w.primitive_at_build_.size(); ++k)
+            for (const auto& v : w.primitive_at_build_[k])
+                in.check_components(v, "primitives_at_rebuild", "wall primitive", long(k), R::magnitude("m"));
+        const R::Range clearance{w.skin_, std::numeric_limits<real>::max(), "m (the skin and up)"};
+        in.check_each(w.clearance_, "clearances", "particle", clearance);
+        in.check_each(w.wall_clearance_, "wall_clearances", "particle", clearance);
         in.array(w.kinetic_energy_h_, "kinetic energies", un);
+        in.check_each(w.kinetic_energy_h_, "particles.kinetic_energy", "particle", R::finite(D == 2 ? "J/m" : "J"));
 
         // What follows from the state above: the per-particle adjacency of the contact lists and the
         // per-step scratch (all zero between steps).
@@ -200,51 +319,177 @@ struct CheckpointAccess {
     }
 };
 
-template <int D>
-std::uint64_t setup_fingerprint(const World<D>& w, const std::string& experiment_type) {
+std::string CheckpointReader::Range::text() const {
+    auto num = [](real v) {
+        return v >= std::numeric_limits<real>::max() ? std::string("inf") : v <= -std::numeric_limits<real>::max() ? "-inf" : fmt::format("{:g}", v);
+    };
+    return fmt::format("{}{}, {}]{}{}", min_open ? "(" : "[", num(min), num(max), *unit ? " " : "", unit);
+}
+
+void CheckpointReader::refuse(const std::string& field, const char* entry, long k, const std::string& why) const {
+    throw InputError(file_, field, (entry ? fmt::format("{} {}: ", entry, k) : std::string()) + why +
+                                       " (a damaged checkpoint, or one of another set-up)");
+}
+
+void CheckpointReader::refuse_range(real v, const char* field, const char* entry, long k, const Range& range) const {
+    refuse(field, entry, k, fmt::format("{:g} is {}", v, std::isfinite(v) ? "outside " + range.text() : "not a finite number in " + range.text()));
+}
+
+std::uint64_t CheckpointSetup::fingerprint() const {
     Fnv f;
-    f.value(std::int32_t(D));
     f.string(experiment_type);
-    const auto& s = w.settings;
-    f.value(s.thickness), f.value(s.gravity), f.value(std::uint8_t(s.auto_time_step)), f.value(s.time_step);
-    f.value(s.time_step_safety), f.value(std::uint8_t(s.allow_unstable_time_step)), f.value(std::uint8_t(s.damping_form));
-    f.value(s.neighbour_skin), f.value<std::int64_t>(s.renumber_interval);
-    f.value<std::uint64_t>(w.materials.size());
-    for (const auto& m : w.materials) {
-        f.string(m.name);
-        f.value(m.density), f.value(m.translational_damping), f.value(m.rotational_damping);
-    }
-    for (int a = 0; a < w.interactions.material_count(); ++a)
-        for (int b = 0; b < w.interactions.material_count(); ++b) {
-            const ContactParams& c = w.interactions.get(a, b);
-            f.value(std::uint8_t(c.defined));
-            if (!c.defined) continue;
-            f.value(c.normal_stiffness), f.value(c.shear_stiffness), f.value(c.friction_coefficient);
-            f.value(c.bond_tensile_strength), f.value(c.bond_shear_strength);
-        }
-    const auto& p = w.particles;
-    f.value<std::int64_t>(p.size());
-    for (Index k : w.index_of_id()) {  // by input number: the same for the scenario and a renumbered world
-        f.value(p.initial_position[k]), f.value(p.radius[k]), f.value(p.mass[k]), f.value(p.material[k]);
-        f.value(p.constraint[k]), f.value(p.rotation_locked[k]);
-    }
-    f.value<std::uint64_t>(w.walls.size());
-    for (const auto& wall : w.walls) {
-        f.string(wall.name);
-        f.value(wall.material), f.value(wall.primitive_count);
-    }
-    for (const auto& pr : w.primitives) f.value(std::uint8_t(pr.kind));
+    f.value<std::uint64_t>(parts.size());
+    for (const auto& [name, value] : parts) f.string(name), f.string(value);
     return f.h;
 }
 
 template <int D>
+CheckpointSetup checkpoint_setup(const World<D>& w, const std::string& experiment_type, const nlohmann::json& inputs) {
+    CheckpointSetup setup;
+    setup.experiment_type = experiment_type;
+    auto hash_text = [](const Fnv& f) { return fmt::format("#{:016x}", f.h); };
+    // The inputs, each key with its value (long values, such as arrays, by their fingerprint).
+    for (const auto& [key, value] : inputs.items()) {
+        if (std::find(kAppliedOnRestart.begin(), kAppliedOnRestart.end(), key) != kAppliedOnRestart.end()) continue;
+        std::string text = value.dump();
+        if (text.size() > 80) {
+            Fnv f;
+            f.string(text);
+            text = hash_text(f);
+        }
+        setup.parts.emplace_back(key, std::move(text));
+    }
+    // What the world was built with, by part.
+    auto part = [&](const char* name, auto&& hash) {
+        Fnv f;
+        f.value(std::int32_t(D));
+        hash(f);
+        setup.parts.emplace_back(name, hash_text(f));
+    };
+    part("simulation settings (the world's)", [&](Fnv& f) {
+        const auto& s = w.settings;
+        f.value(s.thickness), f.value(s.gravity), f.value(std::uint8_t(s.auto_time_step)), f.value(s.time_step);
+        f.value(s.time_step_safety), f.value(std::uint8_t(s.allow_unstable_time_step)), f.value(std::uint8_t(s.damping_form));
+        f.value(s.neighbour_skin), f.value<std::int64_t>(s.renumber_interval), f.value(w.time_step());
+    });
+    part("materials (the world's: names, densities, damping)", [&](Fnv& f) {
+        f.value<std::uint64_t>(w.materials.size());
+        for (const auto& m : w.materials) {
+            f.string(m.name);
+            f.value(m.density), f.value(m.translational_damping), f.value(m.rotational_damping);
+        }
+    });
+    part("interactions (the world's, with the tool's and the platens')", [&](Fnv& f) {
+        for (int a = 0; a < w.interactions.material_count(); ++a)
+            for (int b = 0; b < w.interactions.material_count(); ++b) {
+                const ContactParams& c = w.interactions.get(a, b);
+                f.value(std::uint8_t(c.defined));
+                if (!c.defined) continue;
+                f.value(c.normal_stiffness), f.value(c.shear_stiffness), f.value(c.friction_coefficient);
+                f.value(c.bond_tensile_strength), f.value(c.bond_shear_strength);
+            }
+    });
+    const auto& p = w.particles;
+    const std::vector<Index> by_id = w.index_of_id();  // by input number: the same for any numbering
+    part("particles (initial positions, radii, masses, materials, constraints, rotation locks)", [&](Fnv& f) {
+        f.value<std::int64_t>(p.size());
+        for (Index k : by_id) {
+            f.value(p.initial_position[k]), f.value(p.radius[k]), f.value(p.mass[k]), f.value(p.inertia[k]);
+            f.value(p.material[k]), f.value(p.constraint[k]), f.value(p.rotation_locked[k]);
+        }
+    });
+    part("particles' initial and prescribed velocities", [&](Fnv& f) {
+        for (Index k : by_id) f.value(p.velocity[k]), f.value(p.angular_velocity[k]), f.value(p.prescribed_velocity[k]);
+    });
+    part("bonds (pairs, lengths, strength factors)", [&](Fnv& f) {
+        const auto& c = w.contacts;
+        for (std::size_t k = 0; k < c.size(); ++k)
+            if (c.bonded(k)) f.value(p.id[c.i[k]]), f.value(p.id[c.j[k]]), f.value(c.bond_length[k]), f.value(c.bond_strength_factor[k]);
+    });
+    part("walls and tool (names, materials, geometry, motion)", [&](Fnv& f) {
+        f.value<std::uint64_t>(w.walls.size());
+        for (const auto& wall : w.walls) {
+            f.string(wall.name);
+            f.value(wall.material), f.value(wall.velocity), f.value(wall.angular_velocity), f.value(wall.centre);
+            f.value(wall.first_primitive), f.value(wall.primitive_count);
+        }
+        for (const auto& pr : w.primitives)
+            f.value(std::uint8_t(pr.kind)), f.value(pr.vertex), f.value(pr.normal), f.value(pr.wall), f.value(pr.neighbour);
+    });
+    return setup;
+}
+
+namespace {
+
+void write_setup(CheckpointWriter& o, const CheckpointSetup& setup) {
+    o.tag("SETU");
+    o.value<std::uint64_t>(setup.parts.size());
+    for (const auto& [name, value] : setup.parts) o.string(name), o.string(value);
+}
+
+/// The set-up record of a checkpoint against the scenario's: refuses with the parts that differ.
+void check_setup(CheckpointReader& r, std::uint64_t fingerprint, const CheckpointSetup& mine) {
+    r.tag("SETU");
+    const std::uint64_t n = r.count("set-up record", 16);
+    CheckpointSetup theirs;
+    theirs.experiment_type = mine.experiment_type;
+    for (std::uint64_t k = 0; k < n; ++k) {
+        std::string name = r.string();
+        theirs.parts.emplace_back(std::move(name), r.string());
+    }
+    if (theirs.fingerprint() != fingerprint) r.fail("the set-up record does not match the header's fingerprint");
+    if (fingerprint == mine.fingerprint()) return;
+    std::vector<std::string> differ;
+    auto value_in = [](const CheckpointSetup& s, const std::string& name) -> const std::string* {
+        for (const auto& [key, value] : s.parts)
+            if (key == name) return &value;
+        return nullptr;
+    };
+    for (const auto& [name, value] : theirs.parts) {
+        const std::string* other = value_in(mine, name);
+        if (other && *other == value) continue;
+        if (value[0] == '#' && other && (*other)[0] == '#')
+            differ.push_back(name);
+        else
+            differ.push_back(fmt::format("{} ({} in the checkpoint, {} in the scenario)", name, value, other ? *other : "none"));
+    }
+    for (const auto& [name, value] : mine.parts)
+        if (!value_in(theirs, name)) differ.push_back(fmt::format("{} (none in the checkpoint, {} in the scenario)", name, value));
+    std::string list;
+    for (std::size_t k = 0; k < differ.size() && k < 12; ++k) list += (k ? "; " : "") + differ[k];
+    if (differ.size() > 12) list += fmt::format("; and {} more", differ.size() - 12);
+    throw InputError(r.file(), "", "the checkpoint belongs to another scenario: the set-up differs in " + list +
+                                       ". Only the run control may change on restart (simulation.steps, duration, "
+                                       "output_interval, checkpoint_interval, threads, domain_limit and [output]; "
+                                       "docs/scenario_format.md)");
+}
+
+/// The run loop's state, checked.
+RunLoopState read_loop(CheckpointReader& r, std::size_t walls) {
+    using R = CheckpointReader;
+    RunLoopState loop;
+    r.tag("LOOP");
+    loop.steps_done = long(r.value<std::int64_t>());
+    r.array(loop.peak_force, "peak wall forces", walls);
+    r.value(loop.initial_energy), r.value(loop.kinetic_early_max), r.value(loop.kinematic_work);
+    r.check_each(loop.peak_force, "run.peak_force", "wall", R::non_negative(""));
+    r.check(loop.initial_energy, "run.initial_energy", nullptr, -1, R::finite("J"));
+    r.check(loop.kinetic_early_max, "run.kinetic_early_max", nullptr, -1, R::non_negative("J"));
+    r.check(loop.kinematic_work, "run.kinematic_work", nullptr, -1, R::finite("J"));
+    return loop;
+}
+
+}  // namespace
+
+template <int D>
 void write_checkpoint(const std::string& path, const World<D>& world, const Experiment<D>* experiment,
-                      const std::string& experiment_type, const RunLoopState& loop) {
+                      const CheckpointSetup& setup, const RunLoopState& loop) {
     CheckpointWriter o;
     o.tag("MATL");
     o.value<std::uint64_t>(world.materials.size());
     for (const auto& m : world.materials) o.string(m.name);
-    o.string(experiment_type);
+    o.string(setup.experiment_type);
+    write_setup(o, setup);
     o.tag("LOOP");
     o.value<std::int64_t>(loop.steps_done);
     o.array(loop.peak_force);
@@ -261,7 +506,7 @@ void write_checkpoint(const std::string& path, const World<D>& world, const Expe
     for (char c : kCheckpointMagic) h.value(c);
     h.value(kCheckpointVersion), h.value(kEndianMarker), h.value(std::int32_t(D));
     h.value<std::int64_t>(world.particles.size());
-    h.value(setup_fingerprint(world, experiment_type));
+    h.value(setup.fingerprint());
     h.value<std::uint64_t>(payload.size());
     h.value(checksum.h);
 
@@ -281,7 +526,8 @@ void write_checkpoint(const std::string& path, const World<D>& world, const Expe
 
 template <int D>
 RunLoopState read_checkpoint(const std::string& path, World<D>& world, Experiment<D>* experiment,
-                             const std::string& experiment_type) {
+                             const CheckpointSetup& setup) {
+    const std::string& experiment_type = setup.experiment_type;
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec)) throw InputError(path, "", "is a folder, not a checkpoint file");
     std::ifstream in(path, std::ios::binary);
@@ -337,18 +583,13 @@ RunLoopState read_checkpoint(const std::string& path, World<D>& world, Experimen
     const std::string type = r.string();
     if (type != experiment_type)
         refuse(fmt::format("the checkpoint belongs to another scenario: a '{}' run, the scenario is '{}'", type, experiment_type));
-    if (fingerprint != setup_fingerprint(world, experiment_type))
-        refuse("the checkpoint belongs to another scenario: the set-up differs (specimen, materials, interactions, walls "
-               "or simulation settings other than duration, steps and output)");
+    check_setup(r, fingerprint, setup);
 
-    RunLoopState loop;
-    r.tag("LOOP");
-    loop.steps_done = long(r.value<std::int64_t>());
-    r.array(loop.peak_force, "peak wall forces", world.walls.size());
-    r.value(loop.initial_energy), r.value(loop.kinetic_early_max), r.value(loop.kinematic_work);
+    RunLoopState loop = read_loop(r, world.walls.size());
     World<D> loaded = world;
-    CheckpointAccess<D>::load(r, loaded);
-    if (loop.steps_done < 0 || loop.steps_done != loaded.step_count()) r.fail("the run loop's step count disagrees with the world's");
+    CheckpointAccess<D>::load(r, loaded, world);
+    if (loop.steps_done < 0 || loop.steps_done != loaded.step_count())
+        r.refuse("run.steps_done", nullptr, -1, fmt::format("{} where the world's step count is {}", loop.steps_done, loaded.step_count()));
     r.tag("EXPT");
     if (experiment) experiment->load(r, loaded);
     r.tag("END.");
@@ -359,11 +600,11 @@ RunLoopState read_checkpoint(const std::string& path, World<D>& world, Experimen
 
 template struct CheckpointAccess<2>;
 template struct CheckpointAccess<3>;
-template std::uint64_t setup_fingerprint<2>(const World<2>&, const std::string&);
-template std::uint64_t setup_fingerprint<3>(const World<3>&, const std::string&);
-template void write_checkpoint<2>(const std::string&, const World<2>&, const Experiment<2>*, const std::string&, const RunLoopState&);
-template void write_checkpoint<3>(const std::string&, const World<3>&, const Experiment<3>*, const std::string&, const RunLoopState&);
-template RunLoopState read_checkpoint<2>(const std::string&, World<2>&, Experiment<2>*, const std::string&);
-template RunLoopState read_checkpoint<3>(const std::string&, World<3>&, Experiment<3>*, const std::string&);
+template CheckpointSetup checkpoint_setup<2>(const World<2>&, const std::string&, const nlohmann::json&);
+template CheckpointSetup checkpoint_setup<3>(const World<3>&, const std::string&, const nlohmann::json&);
+template void write_checkpoint<2>(const std::string&, const World<2>&, const Experiment<2>*, const CheckpointSetup&, const RunLoopState&);
+template void write_checkpoint<3>(const std::string&, const World<3>&, const Experiment<3>*, const CheckpointSetup&, const RunLoopState&);
+template RunLoopState read_checkpoint<2>(const std::string&, World<2>&, Experiment<2>*, const CheckpointSetup&);
+template RunLoopState read_checkpoint<3>(const std::string&, World<3>&, Experiment<3>*, const CheckpointSetup&);
 
 }  // namespace rockdem

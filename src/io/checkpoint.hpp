@@ -10,17 +10,22 @@
 // File layout (native byte order, checked by an endianness marker; docs/scenario_format.md):
 //   header:  "ROCKDEMCKPT\0" (12 bytes), u32 format version, u32 0x01020304, i32 dimension,
 //            i64 particle count, u64 set-up fingerprint, u64 payload size, u64 payload checksum (FNV-1a)
-//   payload: tagged sections "MATL" (material names, experiment type), "WRLD", "EXPT", "LOOP", "END."
-// A file that is truncated, corrupt, of another version or dimension, or written for another set-up is
-// refused with an InputError naming the file and the reason, never a crash.
+//   payload: tagged sections "MATL" (material names, experiment type), "SETU" (the set-up record), "LOOP",
+//            "WRLD", "EXPT", "END."
+// A file that is truncated, corrupt, of another version or dimension, or written for another set-up, or that
+// holds a value out of range, is refused with an InputError naming the file and the reason, never a crash.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <cstring>
 #include <limits>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
 #include "core/vec.hpp"
@@ -33,7 +38,7 @@ template <int D>
 class Experiment;
 
 inline constexpr char kCheckpointMagic[12] = {'R', 'O', 'C', 'K', 'D', 'E', 'M', 'C', 'K', 'P', 'T', '\0'};
-inline constexpr std::uint32_t kCheckpointVersion = 6;  // 2: per-bond strength factors; 3: clearances of the contact list, no stored energy; 4: particle numbers and renumbering state; 5: the 3D load record holds n x F and the two arm lengths; 6: a 2D tangential spring is one number, its length along t
+inline constexpr std::uint32_t kCheckpointVersion = 7;  // 2: per-bond strength factors; 3: clearances of the contact list, no stored energy; 4: particle numbers and renumbering state; 5: the 3D load record holds n x F and the two arm lengths; 6: a 2D tangential spring is one number, its length along t; 7: the set-up record (section SETU)
 
 /// Appends plain values and arrays to a byte buffer.
 class CheckpointWriter {
@@ -131,9 +136,51 @@ public:
     [[noreturn]] void fail(const std::string& why) const {
         throw InputError(file_, "", "corrupt or unreadable checkpoint: " + why);
     }
+
+    // ---- the values read, checked as the scenario reader checks its own --------------------------------
+    /// The sanity limit on every coordinate, length and velocity component [m, m/s]: the scenario reader's.
+    static constexpr real kMaxMagnitude = 1e9;
+    /// What a number read may be: finite, in [min, max] (or (min, max] when min_open), with its unit.
+    struct Range {
+        real min = -std::numeric_limits<real>::max(), max = std::numeric_limits<real>::max();
+        const char* unit = "";
+        bool min_open = false;
+        bool contains(real v) const { return (min_open ? v > min : v >= min) && v <= max; }  // false for NaN; inf > max
+        std::string text() const;
+    };
+    static constexpr Range finite(const char* unit) { return {-std::numeric_limits<real>::max(), std::numeric_limits<real>::max(), unit}; }
+    static constexpr Range non_negative(const char* unit) { return {0, std::numeric_limits<real>::max(), unit}; }
+    static constexpr Range positive(const char* unit) { return {0, std::numeric_limits<real>::max(), unit, true}; }
+    static constexpr Range magnitude(const char* unit) { return {-kMaxMagnitude, kMaxMagnitude, unit}; }
+
+    /// Refuse a value of the checkpoint: InputError naming the file, the field (e.g. "particles.radius"), the
+    /// entry (`entry` `k`, e.g. "particle 12"; k < 0: none) and why (e.g. the allowed range).
+    [[noreturn]] void refuse(const std::string& field, const char* entry, long k, const std::string& why) const;
+    /// Refuse `v` unless `range` contains it.
+    void check(real v, const char* field, const char* entry, long k, const Range& range) const {
+        if (!range.contains(v)) refuse_range(v, field, entry, k, range);
+    }
+    /// Every component of every entry of `values` (numbers, vectors, quaternions) in `range`.
+    template <typename T>
+    void check_each(const std::vector<T>& values, const char* field, const char* entry, const Range& range) const {
+        for (std::size_t k = 0; k < values.size(); ++k) check_components(values[k], field, entry, long(k), range);
+    }
+    template <typename T>
+    void check_components(const T& v, const char* field, const char* entry, long k, const Range& range) const {
+        if constexpr (std::is_arithmetic_v<T>) {
+            check(real(v), field, entry, k, range);
+        } else {
+            for (real c : components(v)) check(c, field, entry, k, range);
+        }
+    }
     const std::string& file() const { return file_; }
 
 private:
+    template <int D>
+    static const std::array<real, D>& components(const Vec<D>& v) { return v.c; }
+    template <std::size_t N>
+    static const std::array<real, N>& components(const std::array<real, N>& v) { return v; }
+    [[noreturn]] void refuse_range(real v, const char* field, const char* entry, long k, const Range& range) const;
     void need(std::size_t n, const std::string& what) const {
         if (n > size_ - pos_) fail(what + " runs past the end of the file (truncated?)");
     }
@@ -153,25 +200,44 @@ struct RunLoopState {
     real kinematic_work = 0;             ///< work done by particles moving at a prescribed velocity
 };
 
-/// A 64-bit fingerprint of the set-up a checkpoint belongs to: dimension, thickness, gravity, damping
-/// form, time-step settings, materials, interactions, every particle's initial position, radius, mass,
-/// material and constraint, the walls (names, materials, primitive kinds) and the experiment type. Run
-/// control (duration, steps, output and checkpoint intervals, threads) is not part of it, so a restart
-/// may extend a run.
+/// The scenario keys that are not part of the set-up: the run control, applied on restart (a restart may run
+/// longer, record at another interval, use other threads). The file names `specimen.file` and
+/// `scenario.tool_file` are left out too: what the files hold is part of the set-up, through the particles
+/// and the walls. docs/scenario_format.md, "Checkpoint and restart", has the table.
+inline const std::vector<std::string> kAppliedOnRestart = {
+    "simulation.steps",      "simulation.duration",   "simulation.output_interval", "simulation.threads",
+    "simulation.checkpoint_interval", "simulation.domain_limit", "output.vtk_interval", "output.snapshot_times",
+    "output.snapshot_colouring", "specimen.file", "scenario.tool_file"};
+
+/// The set-up a checkpoint belongs to, in named parts, so that a refusal can say which part differs: every
+/// input value of the scenario (Scenario::inputs, with the defaults filled in) except kAppliedOnRestart, each
+/// as its key and its value's text, and fingerprints of what the inputs do not list, taken from the world as
+/// the scenario built it (step 0): the simulation settings, the materials, the interactions, the particles
+/// (initial position, radius, mass, inertia, material, constraint, rotation lock), the particles' initial and
+/// prescribed velocities, the bonds, and the walls and tool (geometry, materials, motion).
+struct CheckpointSetup {
+    std::string experiment_type;
+    std::vector<std::pair<std::string, std::string>> parts;  ///< (name, value text or "#" + 16 hex digits of a fingerprint)
+    std::uint64_t fingerprint() const;  ///< FNV-1a of the type and the parts
+};
+
+/// The set-up of `world`, which must be as the scenario built it (before its first step).
 template <int D>
-std::uint64_t setup_fingerprint(const World<D>& world, const std::string& experiment_type);
+CheckpointSetup checkpoint_setup(const World<D>& world, const std::string& experiment_type, const nlohmann::json& inputs);
 
 /// Write the checkpoint atomically: into `path`.tmp, then renamed over `path`. Throws RunError when the
 /// file cannot be written.
 template <int D>
 void write_checkpoint(const std::string& path, const World<D>& world, const Experiment<D>* experiment,
-                      const std::string& experiment_type, const RunLoopState& loop);
+                      const CheckpointSetup& setup, const RunLoopState& loop);
 
 /// Read a checkpoint into `world` and `experiment`, which must have been built (and prepared) from the same
-/// scenario; returns the run loop's state. Throws InputError (file unreadable, truncated or corrupt,
-/// another format version, dimension, particle count, material list or set-up) before changing anything.
+/// scenario, whose set-up is `setup`; returns the run loop's state. Throws InputError (file unreadable,
+/// truncated or corrupt, another format version, dimension, particle count, material list or set-up: naming
+/// the parts that differ; a value out of range: naming the field, the entry and the range) before changing
+/// anything.
 template <int D>
 RunLoopState read_checkpoint(const std::string& path, World<D>& world, Experiment<D>* experiment,
-                             const std::string& experiment_type);
+                             const CheckpointSetup& setup);
 
 }  // namespace rockdem

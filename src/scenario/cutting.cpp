@@ -609,6 +609,30 @@ void CuttingTest<D>::load(CheckpointReader& in, const World<D>& world) {
     real peak, cutting_now, normal_now, side_now, travel_now, work;
     in.value(peak), in.value(cutting_now), in.value(normal_now), in.value(side_now), in.value(travel_now), in.value(work);
     const bool finished = in.flag();
+    using R = CheckpointReader;
+    const char* force_unit = D == 2 ? "N/m" : "N";
+    in.check_each(outline, "cutting.tool_outline", "point", R::magnitude("m"));
+    for (std::size_t k = 0; k < support.size(); ++k)
+        if (support[k] > 1) in.refuse("cutting.support", "particle", long(k), fmt::format("{} is neither 0 nor 1", int(support[k])));
+    in.check_each(detached, "cutting.detached_at", "particle", R::Range{-1, R::kMaxMagnitude, "s (-1: attached)"});
+    for (std::size_t k = 0; k < chips.size(); ++k) {
+        const ChipEvent& c = chips[k];
+        in.check(c.time, "cutting.chips.time", "chip", long(k), R::non_negative("s"));
+        in.check(c.tool_travel, "cutting.chips.tool_travel", "chip", long(k), R::magnitude("m"));
+        if (c.particles < 0 || c.particles > long(n))
+            in.refuse("cutting.chips.particles", "chip", long(k), fmt::format("{} is outside [0, {}]", c.particles, n));
+        in.check(c.area, "cutting.chips.area", "chip", long(k), R::non_negative(D == 2 ? "m^2" : "m^3"));
+        in.check(c.cutting_force_peak, "cutting.chips.cutting_force_peak", "chip", long(k), R::finite(force_unit));
+    }
+    for (real v : {front, top, far, to_contact, end}) in.check(v, "cutting.geometry", nullptr, -1, R::magnitude("m"));
+    in.check(width, "cutting.width", nullptr, -1, R::Range{0, R::kMaxMagnitude, "m", true});
+    if (bonds_initial < 0) in.refuse("cutting.bonds_initial", nullptr, -1, fmt::format("{} is below 0", bonds_initial));
+    in.check_each(time, "cutting.history.time", "row", R::non_negative("s"));
+    in.check_each(travel, "cutting.history.travel", "row", R::magnitude("m"));
+    for (const auto* forces : {&cutting, &normal, &side}) in.check_each(*forces, "cutting.history.force", "row", R::finite(force_unit));
+    for (real v : {peak, cutting_now, normal_now, side_now}) in.check(v, "cutting.force", nullptr, -1, R::finite(force_unit));
+    in.check(travel_now, "cutting.travel", nullptr, -1, R::magnitude("m"));
+    in.check(work, "cutting.work", nullptr, -1, R::finite(D == 2 ? "J/m" : "J"));
     outline_ = std::move(outline), support_ = std::move(support), detached_at_ = std::move(detached), chips_ = std::move(chips);
     front_ = front, top_ = top, far_ = far, width_ = width, travel_to_contact_ = to_contact, travel_end_ = end;
     bonds_initial_ = bonds_initial;

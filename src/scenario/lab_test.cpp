@@ -275,6 +275,20 @@ void LabTest<D>::load(CheckpointReader& in, const World<D>& world) {
     const real peak = in.value<real>();
     const bool finished = in.flag();
     const CurvePoint last = in.value<CurvePoint>();
+    using R = CheckpointReader;
+    for (real v : {length0, width0, area}) in.check(v, "lab_test.specimen_size", nullptr, -1, R::Range{0, R::kMaxMagnitude * R::kMaxMagnitude, "m or m^2", true});
+    in.check(diameter, "lab_test.diameter", nullptr, -1, R::Range{0, R::kMaxMagnitude, "m"});
+    in.check(ramp, "lab_test.ramp_time", nullptr, -1, R::non_negative("s"));
+    if (bonds_initial < 0) in.refuse("lab_test.bonds_initial", nullptr, -1, fmt::format("{} is below 0", bonds_initial));
+    auto check_point = [&](const CurvePoint& c, const char* entry, long k) {
+        in.check(c.axial_strain, "lab_test.curve.axial_strain", entry, k, R::finite(""));
+        in.check(c.lateral_strain, "lab_test.curve.lateral_strain", entry, k, R::finite(""));
+        in.check(c.stress, "lab_test.curve.stress", entry, k, R::finite("Pa"));
+    };
+    for (std::size_t k = 0; k < curve.size(); ++k) check_point(curve[k], "point", long(k));
+    check_point(last, nullptr, -1);
+    in.check_each(mismatch, "lab_test.platen_mismatch", "point", R::finite(""));
+    in.check(peak, "lab_test.peak", nullptr, -1, R::finite("Pa"));
     bottom_ = bottom, top_ = top;
     bottom_grip_ = std::move(bottom_grip), top_grip_ = std::move(top_grip);
     left_side_ = std::move(left), right_side_ = std::move(right);

@@ -191,6 +191,7 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
     const long bonds_initial = world.intact_bond_count();
     const long checkpoint_every = opt.checkpoint_every >= 0 ? opt.checkpoint_every : sc.control.checkpoint_interval;
     const std::string checkpoint_path = dir + "checkpoint.bin";
+    const CheckpointSetup setup = checkpoint_setup(world, sc.type, sc.inputs);  // of the world as the scenario built it
     StabilityMonitor<D> monitor(world, sc.control.domain_limit);
     RunLoopState loop;
     loop.peak_force.assign(world.walls.size(), 0.0);
@@ -200,7 +201,7 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
     const bool restarted = !opt.restart_file.empty();
     std::string kept_history;
     if (restarted) {
-        loop = read_checkpoint<D>(opt.restart_file, world, experiment, sc.type);
+        loop = read_checkpoint<D>(opt.restart_file, world, experiment, setup);
         monitor.find_kinematic(world);  // the checkpoint's numbering may differ from the scenario's
         std::string source = dir + "history.csv";
         if (!fs::exists(source)) source = (fs::path(opt.restart_file).parent_path() / "history.csv").string();
@@ -224,7 +225,7 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
                                          : sc.control.snapshot_colouring == "speed"   ? Colouring::Speed
                                                                                       : Colouring::IntactBondFraction;
     auto save_checkpoint = [&] {
-        write_checkpoint<D>(checkpoint_path, world, experiment, sc.type, loop);
+        write_checkpoint<D>(checkpoint_path, world, experiment, setup, loop);
         if (restarted) {
             history.flush();
             merge_history(history_path, kept_history, part_path);

@@ -91,6 +91,12 @@ Experiment<D>* experiment_of(Scenario& sc) {
     return std::get<std::unique_ptr<Experiment<D>>>(sc.experiment).get();
 }
 
+/// The set-up of a scenario as read (before any step).
+template <int D>
+CheckpointSetup setup_of(Scenario& sc) {
+    return checkpoint_setup<D>(world_of<D>(sc), sc.type, sc.inputs);
+}
+
 template <int D>
 void advance(Scenario& sc, long steps) {
     World<D>& w = world_of<D>(sc);
@@ -112,17 +118,18 @@ void straight_against_restarted(const std::string& text, long n, const std::stri
     advance<D>(straight, 2 * n);
 
     Scenario first = read_scenario(text, name + ".toml");
+    const CheckpointSetup setup = setup_of<D>(first);
     advance<D>(first, n);
     RunLoopState loop;
     loop.steps_done = n;
     loop.peak_force.assign(world_of<D>(first).walls.size(), 1.5);
     loop.kinetic_early_max = 0.25;
-    write_checkpoint<D>(file, world_of<D>(first), experiment_of<D>(first), first.type, loop);
+    write_checkpoint<D>(file, world_of<D>(first), experiment_of<D>(first), setup, loop);
     EXPECT_FALSE(fs::exists(file + ".tmp"));
 
     Scenario second = read_scenario(text, name + ".toml");
     const long rebuilds_before = world_of<D>(second).neighbour_rebuilds();
-    const RunLoopState back = read_checkpoint<D>(file, world_of<D>(second), experiment_of<D>(second), second.type);
+    const RunLoopState back = read_checkpoint<D>(file, world_of<D>(second), experiment_of<D>(second), setup_of<D>(second));
     EXPECT_EQ(back.steps_done, n);
     EXPECT_EQ(back.peak_force, loop.peak_force);
     EXPECT_EQ(back.kinetic_early_max, 0.25);
@@ -230,11 +237,12 @@ protected:
         dir_ = temp_dir("bad");
         file_ = dir_ + "/checkpoint.bin";
         Scenario sc = read_scenario(kCutting2D, "cut.toml");
+        const CheckpointSetup setup = setup_of<2>(sc);
         advance<2>(sc, 120);
         RunLoopState loop;
         loop.steps_done = 120;
         loop.peak_force.assign(world_of<2>(sc).walls.size(), 0.0);
-        write_checkpoint<2>(file_, world_of<2>(sc), experiment_of<2>(sc), sc.type, loop);
+        write_checkpoint<2>(file_, world_of<2>(sc), experiment_of<2>(sc), setup, loop);
         good_ = read_file(file_);
     }
     void TearDown() override { fs::remove_all(dir_); }
@@ -247,9 +255,9 @@ protected:
         Scenario& sc = *fresh_;
         try {
             if (sc.dimension == 2)
-                read_checkpoint<2>(file_, world_of<2>(sc), experiment_of<2>(sc), sc.type);
+                read_checkpoint<2>(file_, world_of<2>(sc), experiment_of<2>(sc), setup_of<2>(sc));
             else
-                read_checkpoint<3>(file_, world_of<3>(sc), experiment_of<3>(sc), sc.type);
+                read_checkpoint<3>(file_, world_of<3>(sc), experiment_of<3>(sc), setup_of<3>(sc));
         } catch (const InputError& e) {
             return e.what();
         }
@@ -277,7 +285,7 @@ TEST_F(CheckpointFiles, TheGoodFileLoads) { EXPECT_EQ(load(good_), ""); }
 
 TEST_F(CheckpointFiles, MissingFileIsAnInputError) {
     Scenario sc = read_scenario(kCutting2D, "cut.toml");
-    EXPECT_THROW(read_checkpoint<2>(dir_ + "/none.bin", world_of<2>(sc), experiment_of<2>(sc), sc.type), InputError);
+    EXPECT_THROW(read_checkpoint<2>(dir_ + "/none.bin", world_of<2>(sc), experiment_of<2>(sc), setup_of<2>(sc)), InputError);
 }
 
 TEST_F(CheckpointFiles, TruncatedFilesAreInputErrors) {
