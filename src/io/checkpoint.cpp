@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <unordered_map>
 
 #include <fmt/format.h>
 
@@ -224,6 +225,27 @@ struct CheckpointAccess {
                       fmt::format("count {} or step {} is outside [0, the step {}]", w.renumber_count_, w.last_renumber_step_, w.step_));
         w.new_index_of_old_.clear();
         w.contacts = read_list<D>(in, "particle contacts", w, n, true, [&](Index j) { return w.particles.material[j]; });
+        // An intact bond is one of the scenario's, with its length and strength factor (by input numbers).
+        std::unordered_map<std::uint64_t, std::size_t> scenario_bond;
+        auto pair_key = [&](Index a, Index b) { return std::uint64_t(std::min(a, b)) * un + std::uint64_t(std::max(a, b)); };
+        const ContactList<D>& sc = scenario.contacts;
+        for (std::size_t k = 0; k < sc.size(); ++k)
+            if (sc.bonded(k)) scenario_bond.emplace(pair_key(scenario.particles.id[sc.i[k]], scenario.particles.id[sc.j[k]]), k);
+        const ContactList<D>& c = w.contacts;
+        for (std::size_t k = 0; k < c.size(); ++k) {
+            if (!c.bonded(k)) continue;
+            const Index a = p.id[c.i[k]], b = p.id[c.j[k]];
+            const auto found = scenario_bond.find(pair_key(a, b));
+            if (found == scenario_bond.end())
+                in.refuse("contacts.state", "contact", long(k),
+                          fmt::format("an intact bond between particles {} and {} (input numbers), which the scenario does not bond", a, b));
+            if (c.bond_length[k] != sc.bond_length[found->second])
+                in.refuse("contacts.bond_length", "contact", long(k),
+                          fmt::format("{:g} m where the scenario's bond has {:g} m", c.bond_length[k], sc.bond_length[found->second]));
+            if (c.bond_strength_factor[k] != sc.bond_strength_factor[found->second])
+                in.refuse("contacts.bond_strength_factor", "contact", long(k),
+                          fmt::format("{:g} where the scenario's bond has {:g}", c.bond_strength_factor[k], sc.bond_strength_factor[found->second]));
+        }
 
         const std::uint64_t walls = in.count("walls", 8);
         if (walls != w.walls.size())

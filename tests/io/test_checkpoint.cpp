@@ -6,7 +6,9 @@
 #include <unistd.h>
 
 #include <cstring>
+#include <cmath>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -236,13 +238,12 @@ protected:
     void SetUp() override {
         dir_ = temp_dir("bad");
         file_ = dir_ + "/checkpoint.bin";
-        Scenario sc = read_scenario(kCutting2D, "cut.toml");
-        const CheckpointSetup setup = setup_of<2>(sc);
-        advance<2>(sc, 120);
-        RunLoopState loop;
-        loop.steps_done = 120;
-        loop.peak_force.assign(world_of<2>(sc).walls.size(), 0.0);
-        write_checkpoint<2>(file_, world_of<2>(sc), experiment_of<2>(sc), setup, loop);
+        written_ = std::make_unique<Scenario>(read_scenario(kCutting2D, "cut.toml"));
+        setup_ = setup_of<2>(*written_);
+        advance<2>(*written_, 120);
+        loop_.steps_done = 120;
+        loop_.peak_force.assign(world_of<2>(*written_).walls.size(), 0.0);
+        write_checkpoint<2>(file_, world_of<2>(*written_), experiment_of<2>(*written_), setup_, loop_);
         good_ = read_file(file_);
     }
     void TearDown() override { fs::remove_all(dir_); }
@@ -250,17 +251,21 @@ protected:
     /// Loads `bytes` as a checkpoint into a fresh scenario; returns the InputError message ("" if it loaded).
     std::string load(const std::string& bytes, const std::string& text = kCutting2D) {
         write_file(file_, bytes);
-        // A failed load changes nothing, and a successful one only the state: the fresh scenario is reused.
-        if (!fresh_ || text != fresh_text_) fresh_ = std::make_unique<Scenario>(read_scenario(text, "cut.toml")), fresh_text_ = text;
+        // A failed load changes nothing: the fresh scenario is reused until a load succeeds.
+        if (!fresh_ || text != fresh_text_) {
+            fresh_ = std::make_unique<Scenario>(read_scenario(text, "cut.toml")), fresh_text_ = text;
+            fresh_setup_ = fresh_->dimension == 2 ? setup_of<2>(*fresh_) : setup_of<3>(*fresh_);
+        }
         Scenario& sc = *fresh_;
         try {
             if (sc.dimension == 2)
-                read_checkpoint<2>(file_, world_of<2>(sc), experiment_of<2>(sc), setup_of<2>(sc));
+                loaded_loop_ = read_checkpoint<2>(file_, world_of<2>(sc), experiment_of<2>(sc), fresh_setup_);
             else
-                read_checkpoint<3>(file_, world_of<3>(sc), experiment_of<3>(sc), setup_of<3>(sc));
+                loaded_loop_ = read_checkpoint<3>(file_, world_of<3>(sc), experiment_of<3>(sc), fresh_setup_);
         } catch (const InputError& e) {
             return e.what();
         }
+        loaded_ = std::move(fresh_);  // the loaded state, for a look; the next load reads the scenario again
         return "";
     }
 
@@ -276,8 +281,20 @@ protected:
         return out;
     }
 
+    /// The checkpoint of the saved state with one change made to it, written by write_checkpoint: its
+    /// checksum fits.
+    std::string written_with(const std::function<void(World<2>&, RunLoopState&)>& change) {
+        World<2> w = world_of<2>(*written_);
+        RunLoopState loop = loop_;
+        change(w, loop);
+        write_checkpoint<2>(file_, w, experiment_of<2>(*written_), setup_, loop);
+        return read_file(file_);
+    }
+
     std::string dir_, file_, good_;
-    std::unique_ptr<Scenario> fresh_;
+    std::unique_ptr<Scenario> written_, fresh_, loaded_;
+    CheckpointSetup setup_, fresh_setup_;
+    RunLoopState loop_, loaded_loop_;
     std::string fresh_text_;
 };
 
@@ -338,6 +355,204 @@ TEST_F(CheckpointFiles, ResignedNonsenseNeverCrashes) {
         refused += load(resigned(p)).empty() ? 0 : 1;
     }
     EXPECT_GE(refused, 50);
+}
+
+/// One number of the state a checkpoint holds, and what it may be.
+struct StateField {
+    enum class Allowed {
+        Finite,          ///< any finite number
+        Magnitude,       ///< finite, |v| <= 1e9 (the coordinate and velocity limit of the scenario reader)
+        NonNegative,     ///< finite, >= 0
+        AsTheScenario,   ///< only the scenario's own value (the set-up fixes it: radius, mass, initial position, bond length)
+    };
+    const char* name;   ///< the field, as the message names it
+    const char* entry;  ///< the entry, as the message names it ("particle 12")
+    Allowed allowed;
+    std::function<std::size_t(const World<2>&)> count;
+    std::function<real&(World<2>&, RunLoopState&, std::size_t)> value;
+    /// The entry the message names for the k-th value (default: k).
+    std::function<std::size_t(World<2>&, std::size_t)> entry_of = [](World<2>&, std::size_t k) { return k; };
+
+    /// Whether the state with entry k of this field at `v` (`was` before) is valid: by the field's rule alone.
+    bool valid(real was, real v) const {
+        switch (allowed) {
+            case Allowed::Finite: return std::isfinite(v);
+            case Allowed::Magnitude: return std::isfinite(v) && std::abs(v) <= 1e9;
+            case Allowed::NonNegative: return std::isfinite(v) && v >= 0;
+            case Allowed::AsTheScenario: return v == was;
+        }
+        return false;
+    }
+};
+
+std::vector<StateField> state_fields() {
+    using A = StateField::Allowed;
+    auto particles = [](const World<2>& w) { return std::size_t(w.particles.size()); };
+    auto contacts = [](const World<2>& w) { return w.contacts.size(); };
+    auto bonds = [](const World<2>& w) { return std::size_t(w.intact_bond_count()); };
+    auto kth_bond = [](World<2>& w, std::size_t k) {  // the slot of the k-th intact bond
+        for (std::size_t s = 0;; ++s)
+            if (w.contacts.bonded(s) && k-- == 0) return s;
+    };
+    StateField bond_length{"contacts.bond_length", "contact", A::AsTheScenario, bonds,
+                           [=](World<2>& w, RunLoopState&, std::size_t k) -> real& { return w.contacts.bond_length[kth_bond(w, k)]; }};
+    bond_length.entry_of = kth_bond;
+    auto walls = [](const World<2>& w) { return w.walls.size(); };
+    auto wall_contacts = [](const World<2>& w) { return w.wall_contacts.size(); };
+    return {
+        {"particles.position", "particle", A::Magnitude, particles, [](World<2>& w, RunLoopState&, std::size_t k) -> real& { return w.particles.position[k][0]; }},
+        {"particles.velocity", "particle", A::Magnitude, particles, [](World<2>& w, RunLoopState&, std::size_t k) -> real& { return w.particles.velocity[k][1]; }},
+        {"particles.angular_velocity", "particle", A::Finite, particles, [](World<2>& w, RunLoopState&, std::size_t k) -> real& { return w.particles.angular_velocity[k]; }},
+        {"particles.orientation", "particle", A::Finite, particles, [](World<2>& w, RunLoopState&, std::size_t k) -> real& { return w.particles.orientation[k]; }},
+        {"particles.radius", "particle", A::AsTheScenario, particles, [](World<2>& w, RunLoopState&, std::size_t k) -> real& { return w.particles.radius[k]; }},
+        {"particles.mass", "particle", A::AsTheScenario, particles, [](World<2>& w, RunLoopState&, std::size_t k) -> real& { return w.particles.mass[k]; }},
+        {"particles.inertia", "particle", A::AsTheScenario, particles, [](World<2>& w, RunLoopState&, std::size_t k) -> real& { return w.particles.inertia[k]; }},
+        {"particles.prescribed_velocity", "particle", A::Magnitude, particles, [](World<2>& w, RunLoopState&, std::size_t k) -> real& { return w.particles.prescribed_velocity[k][0]; }},
+        {"particles.force", "particle", A::Finite, particles, [](World<2>& w, RunLoopState&, std::size_t k) -> real& { return w.particles.force[k][1]; }},
+        {"particles.torque", "particle", A::Finite, particles, [](World<2>& w, RunLoopState&, std::size_t k) -> real& { return w.particles.torque[k]; }},
+        {"particles.initial_position", "particle", A::AsTheScenario, particles, [](World<2>& w, RunLoopState&, std::size_t k) -> real& { return w.particles.initial_position[k][1]; }},
+        bond_length,
+        {"contacts.normal_force", "contact", A::Finite, contacts, [](World<2>& w, RunLoopState&, std::size_t k) -> real& { return w.contacts.normal_force[k]; }},
+        {"contacts.shear_displacement", "contact", A::Finite, contacts, [](World<2>& w, RunLoopState&, std::size_t k) -> real& { return w.contacts.shear_displacement[k]; }},
+        {"contacts.force", "contact", A::Finite, contacts, [](World<2>& w, RunLoopState&, std::size_t k) -> real& { return w.contacts.load[k].force[0]; }},
+        {"contacts.torque", "contact", A::Finite, contacts, [](World<2>& w, RunLoopState&, std::size_t k) -> real& { return w.contacts.load[k].torque[1]; }},
+        {"wall_contacts.normal_force", "contact", A::Finite, wall_contacts, [](World<2>& w, RunLoopState&, std::size_t k) -> real& { return w.wall_contacts.normal_force[k]; }},
+        {"walls.velocity", "wall", A::Magnitude, walls, [](World<2>& w, RunLoopState&, std::size_t k) -> real& { return w.walls[k].velocity[0]; }},
+        {"walls.centre", "wall", A::Magnitude, walls, [](World<2>& w, RunLoopState&, std::size_t k) -> real& { return w.walls[k].centre[1]; }},
+        {"walls.force", "wall", A::Finite, walls, [](World<2>& w, RunLoopState&, std::size_t k) -> real& { return w.walls[k].force[0]; }},
+        {"walls.work", "wall", A::Finite, walls, [](World<2>& w, RunLoopState&, std::size_t k) -> real& { return w.walls[k].work; }},
+        {"run.peak_force", "wall", A::NonNegative, walls, [](World<2>&, RunLoopState& loop, std::size_t k) -> real& { return loop.peak_force[k]; }},
+    };
+}
+
+/// Bad values written into every field of a checkpoint (with a checksum that fits): each one refused with an
+/// InputError naming the file, the field, the entry and what is allowed; a value the field allows loads.
+TEST_F(CheckpointFiles, EveryValueOutOfRangeIsRefused) {
+    const std::vector<StateField> fields = state_fields();
+    const real nan = std::numeric_limits<real>::quiet_NaN(), inf = std::numeric_limits<real>::infinity();
+    int refused = 0, valid = 0;
+    for (const StateField& f : fields) {
+        const std::size_t n = f.count(world_of<2>(*written_));
+        ASSERT_GE(n, 1u) << f.name;
+        const std::size_t k = n / 2;  // an entry in the middle
+        for (real bad : {-1.0, 0.0, 1e10, 1e300, nan, inf, -inf}) {
+            real was = 0;
+            const std::string bytes = written_with([&](World<2>& w, RunLoopState& loop) {
+                real& v = f.value(w, loop, k);
+                was = v, v = bad;
+            });
+            const std::string msg = load(bytes);
+            if (f.valid(was, bad)) {
+                EXPECT_EQ(msg, "") << f.name << " = " << bad;
+                ++valid;
+                continue;
+            }
+            ++refused;
+            EXPECT_NE(msg.find(file_ + ": " + f.name + ": "), std::string::npos) << f.name << " = " << bad << ": " << msg;
+            EXPECT_NE(msg.find(fmt::format("{} {}: ", f.entry, f.entry_of(world_of<2>(*written_), k))), std::string::npos) << msg;
+            const bool names_range = msg.find("outside [") != std::string::npos || msg.find("outside (") != std::string::npos ||
+                                     msg.find("not a finite number in [") != std::string::npos ||
+                                     msg.find("not a finite number in (") != std::string::npos;
+            if (f.allowed == StateField::Allowed::AsTheScenario)
+                EXPECT_TRUE(names_range || msg.find("the scenario's") != std::string::npos) << msg;
+            else
+                EXPECT_TRUE(names_range) << msg;
+        }
+    }
+    // The cases: a radius of -1 and of 0, a mass of -1 and a position of 1e10 were loaded (exit 0).
+    for (const auto& [field, bad] : std::vector<std::pair<std::string, real>>{
+             {"particles.radius", -1.0}, {"particles.radius", 0.0}, {"particles.radius", 1e300},
+             {"particles.mass", -1.0}, {"particles.position", 1e10}}) {
+        const std::string msg = load(written_with([&](World<2>& w, RunLoopState&) {
+            if (field == "particles.radius") w.particles.radius[7] = bad;
+            if (field == "particles.mass") w.particles.mass[7] = bad;
+            if (field == "particles.position") w.particles.position[7][0] = bad;
+        }));
+        EXPECT_NE(msg.find(field + ": particle 7: "), std::string::npos) << msg;
+    }
+    EXPECT_NE(load(written_with([](World<2>& w, RunLoopState&) { w.particles.radius[7] = 1e300; }))
+                  .find("particles.radius: particle 7: 1e+300 is outside (0, 1e+09] m"),
+              std::string::npos);
+    // 22 fields x 7 values. Refused: 5 x 5 beyond 1e9 or not finite (positions, velocities, wall centres), 11 x 3 not
+    // finite (forces, springs, spins, works), 4 negative or not finite (peak force), 5 x 7 not the scenario's
+    // (radius, mass, inertia, initial position, bond length). The rest are valid (a force of -1 or 1e300, ...).
+    EXPECT_EQ(refused + valid, 22 * 7);
+    EXPECT_EQ(refused, 5 * 5 + 11 * 3 + 4 + 5 * 7);
+    EXPECT_EQ(valid, 5 * 2 + 11 * 4 + 3);
+
+    // The world's private numbers, at their place after the WRLD tag: time, step, time step, skin.
+    const std::string payload = good_.substr(56);
+    const std::size_t wrld = payload.find("WRLD");
+    ASSERT_NE(wrld, std::string::npos);
+    auto with_number = [&](std::size_t at, real v) {
+        std::string p = payload;
+        std::memcpy(p.data() + wrld + 4 + at, &v, 8);
+        return resigned(p);
+    };
+    for (real bad : {-1.0, nan, inf}) EXPECT_NE(load(with_number(0, bad)).find(": time: "), std::string::npos) << bad;
+    for (real bad : {-1.0, 0.0, 1.0, nan, inf}) EXPECT_NE(load(with_number(16, bad)).find(": time_step: "), std::string::npos) << bad;
+    for (real bad : {-1.0, 0.0, 1e300, nan}) EXPECT_NE(load(with_number(24, bad)).find(": skin: "), std::string::npos) << bad;
+    long step = -5;
+    std::string p = payload;
+    std::memcpy(p.data() + wrld + 4 + 8, &step, 8);
+    EXPECT_NE(load(resigned(p)).find(": step: "), std::string::npos);
+}
+
+/// Random changes of one value of the state (a bit of the top twelve of a double: sign and exponent), written
+/// with a checksum that fits. Whether each leaves a valid state is decided by the field's rule alone
+/// (StateField::valid): every invalid one must be refused naming its field, and every valid one must load with
+/// the value as changed.
+class CheckpointFlips : public CheckpointFiles {
+protected:
+    /// `count` changes of values of `fields`, drawn with `seed`; returns (refused, valid).
+    std::pair<int, int> flips(const std::vector<StateField>& fields, std::uint64_t seed, int count) {
+        std::mt19937_64 rng(seed);
+        int refused = 0, valid = 0;
+        for (int t = 0; t < count; ++t) {
+            const StateField& f = fields[rng() % fields.size()];
+            const std::size_t k = rng() % f.count(world_of<2>(*written_));
+            const int bit = 52 + int(rng() % 12);
+            real was = 0, now = 0;
+            const std::string bytes = written_with([&](World<2>& w, RunLoopState& loop) {
+                real& v = f.value(w, loop, k);
+                std::uint64_t b;
+                std::memcpy(&b, &v, 8);
+                b ^= std::uint64_t(1) << bit;
+                was = v;
+                std::memcpy(&v, &b, 8);
+                now = v;
+            });
+            const std::string msg = load(bytes);
+            if (f.valid(was, now)) {
+                ++valid;
+                EXPECT_EQ(msg, "") << f.name << " " << k << ": " << was << " -> " << now;
+                if (msg.empty()) {  // loaded as changed (the same entry: the loaded world has the checkpoint's numbering)
+                    EXPECT_EQ(f.value(world_of<2>(*loaded_), loaded_loop_, k), now) << f.name;
+                }
+            } else {
+                ++refused;
+                EXPECT_NE(msg.find(f.name + std::string(": ")), std::string::npos)
+                    << f.name << " " << k << ": " << was << " -> " << now << ": " << msg;
+            }
+        }
+        return {refused, valid};
+    }
+};
+
+TEST_F(CheckpointFlips, RandomFlipsOfAValueAreRefusedUnlessValid) {
+    // Any field: most changes of a velocity, a force or a spring leave a valid (other) state, which loads; with
+    // seed 21, 5 of the 30 do not (all refused) and 25 do (all loaded as changed).
+    const auto [refused, valid] = flips(state_fields(), 21, 30);
+    EXPECT_EQ(refused + valid, 30);
+    EXPECT_EQ(refused, 5) << refused << " of 30 random flips refused, " << valid << " valid";
+    // The values the set-up fixes (radius, mass, inertia, initial position, bond length): every change is refused.
+    std::vector<StateField> fixed;
+    for (const StateField& f : state_fields())
+        if (f.allowed == StateField::Allowed::AsTheScenario) fixed.push_back(f);
+    ASSERT_EQ(fixed.size(), 5u);
+    const auto [fixed_refused, fixed_valid] = flips(fixed, 22, 30);
+    EXPECT_EQ(fixed_refused, 30) << fixed_refused << " of 30 random flips refused";
+    EXPECT_EQ(fixed_valid, 0);
 }
 
 TEST_F(CheckpointFiles, AnotherScenarioIsRefused) {
