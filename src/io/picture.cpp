@@ -88,6 +88,18 @@ double text_width(cairo_t* cr, const std::string& s, double size, Weight weight 
     return e.x_advance;
 }
 
+/// The largest side of a picture [px].
+constexpr double kMaxPictureSide = 16384;
+
+/// A picture's side in pixels from its computed size: an error, not a huge allocation or an undefined
+/// conversion, when the size is absurd (not finite, or beyond kMaxPictureSide).
+int picture_side(double pixels, const char* what) {
+    if (!(pixels >= 1 && pixels <= kMaxPictureSide))
+        throw RunError(fmt::format("cannot make a picture {:g} px {} (at most {:g} px): the view holds sizes or positions out of range",
+                                   pixels, what, kMaxPictureSide));
+    return int(std::ceil(pixels));
+}
+
 /// An image surface and its context, written to a PNG at the end.
 class Canvas {
 public:
@@ -444,7 +456,7 @@ SnapshotFrame write_particle_snapshot(const std::string& path, const World<D>& w
     double bottom_band = 64;
     const double scale = std::min((long_side - 2 * pad) / view_w, (long_side - top_band - bottom_band) / view_h);
     const double plot_w = view_w * scale, plot_h = view_h * scale;
-    frame.width = int(std::ceil(std::max(plot_w + 2 * pad, 0.64 * long_side)));
+    frame.width = picture_side(std::max(plot_w + 2 * pad, 0.64 * long_side), "wide");
     // The scale bar sits at the left of the bottom band, the legend at its right; a legend that does not
     // fit beside the scale bar goes below it, in as many rows as it needs.
     const double bar_length = round_length(0.15 * view_w);
@@ -478,7 +490,7 @@ SnapshotFrame write_particle_snapshot(const std::string& path, const World<D>& w
         }
         bottom_band += row_height * double(rows.size() - 1);
     }
-    frame.height = int(std::ceil(plot_h + top_band + bottom_band));
+    frame.height = picture_side(plot_h + top_band + bottom_band, "high");
     frame.scale = scale;
     const double left = 0.5 * (frame.width - plot_w);
     frame.origin_x = left - scale * h0;
@@ -743,8 +755,11 @@ std::vector<double> nice_ticks(double lo, double hi, int target) {
     const double raw = (hi - lo) / (target - 1);
     const double step = round_length(raw);
     const double first = std::ceil(lo / step - 1e-9), last = std::floor(hi / step + 1e-9);
-    for (double k = first; k <= last; k += 1) {
-        double t = k * step;
+    // A range below the spacing of the numbers themselves (1e17 to 1e17 + 16), or beyond the largest double,
+    // has no round ticks between its ends: its ends are the ticks.
+    if (!std::isfinite(hi - lo) || !(last - first <= 4.0 * target) || first + 1 == first) return {lo, hi};
+    for (long k = 0; k <= long(last - first); ++k) {
+        double t = (first + double(k)) * step;
         if (std::abs(t) < 1e-12 * step) t = 0;
         ticks.push_back(t);
     }

@@ -9,7 +9,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 
+#include "core/error.hpp"
 #include "io/picture.hpp"
 #include "support/world_builder.hpp"
 
@@ -247,4 +249,48 @@ TEST(Picture, NiceTicksAreRound) {
     expect_ticks(-3e6, 2e6, {-3e6, -2e6, -1e6, 0, 1e6, 2e6});
     EXPECT_EQ(nice_ticks(3, 3), (std::vector<double>{3}));
     EXPECT_FALSE(std::signbit(nice_ticks(-0.13, 0.87)[0]));  // 0, not -0
+}
+
+// A picture whose size in pixels would be absurd (a particle of radius 1e300 from a bad checkpoint, values of
+// 1e300 in a curve) is an error or a plain picture, never a hang.
+TEST(Picture, AbsurdSizesAreAnErrorNotAHang) {
+    const fs::path dir = out_dir();
+    World<2> w = block_2d();
+    for (real r : {1e300, 1e308, std::numeric_limits<real>::infinity(), std::numeric_limits<real>::quiet_NaN()}) {
+        World<2> huge = w;
+        huge.particles.radius[3] = r;
+        try {
+            write_particle_snapshot<2>((dir / "huge.png").string(), huge, Colouring::IntactBondFraction, "huge");
+        } catch (const RunError& e) {
+            EXPECT_NE(std::string(e.what()).find("picture"), std::string::npos) << e.what();
+        }
+    }
+    for (real x : {1e300, 1e17, -1e308}) {
+        World<2> far = w;
+        far.particles.position[3][0] = x;
+        try {
+            write_particle_snapshot<2>((dir / "far.png").string(), far, Colouring::Speed, "far");
+        } catch (const RunError& e) {
+            EXPECT_NE(std::string(e.what()).find("picture"), std::string::npos) << e.what();
+        }
+    }
+    for (const auto& ys : std::vector<std::vector<double>>{{1e300, 1e300 * (1 + 1e-15)}, {1e17, 1e17 + 16}, {-1e308, 1e308}}) {
+        const CurveSeries s{"s", {0.0, 1.0}, ys};
+        try {
+            write_curve_plot((dir / "curve.png").string(), {s}, "x", "y", "absurd");
+        } catch (const RunError& e) {
+            EXPECT_NE(std::string(e.what()).find("picture"), std::string::npos) << e.what();
+        }
+    }
+    SnapshotOptions big;
+    big.long_side = 100000;
+    try {
+        write_particle_snapshot<2>((dir / "big.png").string(), w, Colouring::IntactBondFraction, "big", big);
+        ADD_FAILURE() << "a 100000 px picture was made";
+    } catch (const RunError& e) {
+        EXPECT_NE(std::string(e.what()).find("(at most 16384 px)"), std::string::npos) << e.what();
+    }
+    // Ticks over a range far below the numbers' own spacing: a bounded count, not an endless loop.
+    EXPECT_LE(nice_ticks(1e17, 1e17 + 16).size(), 20u);
+    EXPECT_LE(nice_ticks(1e300, 1e300 * (1 + 1e-15)).size(), 20u);
 }
