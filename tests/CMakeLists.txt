@@ -70,4 +70,7 @@ add_test(NAME cli.checkpoint_restart
 add_test(NAME cli.unstable_run
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rockdem> -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/cli/unstable_time_step.toml
                  -DOUT=${PROJECT_BINARY_DIR}/test_runs/unstable_run -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_unstable.cmake)
-set_tests_properties(cli.checkpoint_restart cli.unstable_run PROPERTIES LABELS cli TIMEOUT 120)
+add_test(NAME cli.restart_setup
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rockdem> -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/cli/restart_prescribed.toml
+                 -DOUT=${PROJECT_BINARY_DIR}/test_runs/restart_setup -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_restart_setup.cmake)
+set_tests_properties(cli.checkpoint_restart cli.unstable_run cli.restart_setup PROPERTIES LABELS cli TIMEOUT 120)

@@ -1,8 +1,8 @@
 # Checkpoint and restart through the command line. Runs SCENARIO (which sets simulation.checkpoint_interval)
 # to its end, then `rockdem run SCENARIO --restart OUT/a/checkpoint.bin` (output folder: the checkpoint's),
 # which must rewrite particles.csv, history.csv and broken_bonds.csv byte for byte and give the same results
-# in summary.json; then a checkpoint of another set-up (--set specimen.seed=4) and a damaged file must be
-# refused with exit code 2.
+# in summary.json; then a checkpoint of another set-up (--set specimen.seed=4, --set scenario.speed=10: the
+# message names the key and both values) and a damaged file must be refused with exit code 2.
 #   cmake -DEXE=<rockdem> -DSCENARIO=<file.toml> -DOUT=<dir> -P check_restart.cmake
 foreach(v EXE SCENARIO OUT)
   if(NOT DEFINED ${v})
@@ -65,6 +65,10 @@ endif()
 run_rockdem(2 "${SCENARIO}" --set specimen.seed=4 --restart "${OUT}/a/checkpoint.bin" --out "${OUT}/other")
 if(NOT last_err MATCHES "another scenario")
   message(FATAL_ERROR "a checkpoint of another set-up: the message should say so:\n${last_err}")
+endif()
+run_rockdem(2 "${SCENARIO}" --set scenario.speed=10 --restart "${OUT}/a/checkpoint.bin" --out "${OUT}/speed")
+if(NOT last_err MATCHES "the set-up differs in scenario\\.speed \\(20\\.0 in the checkpoint, 10\\.0 in the scenario\\)")
+  message(FATAL_ERROR "a checkpoint of another tool speed: the message should name scenario.speed:\n${last_err}")
 endif()
 file(WRITE "${OUT}/bad.bin" "ROCKDEMCKPT not really a checkpoint")
 run_rockdem(2 "${SCENARIO}" --restart "${OUT}/bad.bin" --out "${OUT}/bad")

@@ -571,7 +571,13 @@ TEST_F(CheckpointFiles, AnotherScenarioIsRefused) {
     const std::string other_material = load(good_, granite);
     EXPECT_NE(other_material.find("materials"), std::string::npos) << other_material;
     const std::string other_stiffness = load(good_, with(kCutting2D, "normal_stiffness = 2e10", "normal_stiffness = 3e10"));
-    EXPECT_NE(other_stiffness.find("another scenario"), std::string::npos) << other_stiffness;
+    EXPECT_NE(other_stiffness.find("the set-up differs in interactions[0].normal_stiffness (20000000000.0 in the checkpoint, "
+                                   "30000000000.0 in the scenario); interactions (the world's"),
+              std::string::npos)
+        << other_stiffness;
+    // The tool's speed, which the fingerprint left out before the set-up record.
+    const std::string other_speed = load(good_, with(kCutting2D, "speed = 20.0", "speed = 10.0"));
+    EXPECT_NE(other_speed.find("scenario.speed (20.0 in the checkpoint, 10.0 in the scenario)"), std::string::npos) << other_speed;
     const std::string other_dimension = load(good_, kCompression3D);
     EXPECT_NE(other_dimension.find("2D"), std::string::npos) << other_dimension;
     // Run control is not part of the set-up: a restart may run longer.
