@@ -46,6 +46,19 @@ void write_list(CheckpointWriter& o, const ContactList<D>& c) {
     o.array(c.shear_displacement), o.array(c.normal_force), o.array(c.load);
 }
 
+/// The names of a contact list's fields in the messages.
+struct ListFields {
+    const char *i, *j, *pair, *state, *bond_length, *bond_strength_factor, *shear_displacement, *normal_force, *force, *torque,
+        *moment, *arm;
+};
+constexpr ListFields kContactFields{"contacts.i", "contacts.j", "contacts.pair", "contacts.state", "contacts.bond_length",
+                                    "contacts.bond_strength_factor", "contacts.shear_displacement", "contacts.normal_force",
+                                    "contacts.force", "contacts.torque", "contacts.moment", "contacts.arm"};
+constexpr ListFields kWallContactFields{"wall_contacts.i", "wall_contacts.j", "wall_contacts.pair", "wall_contacts.state",
+                                        "wall_contacts.bond_length", "wall_contacts.bond_strength_factor",
+                                        "wall_contacts.shear_displacement", "wall_contacts.normal_force", "wall_contacts.force",
+                                        "wall_contacts.torque", "wall_contacts.moment", "wall_contacts.arm"};
+
 /// A contact list, checked: every index in range, each pair once and in the list's order ((i, j) ascending,
 /// i < j for particle pairs), the material pair that of its two ends, and every number finite and in range.
 /// `material_of_j`: the material of partner j (a particle, or a wall primitive's wall).
@@ -60,37 +73,36 @@ ContactList<D> read_list(CheckpointReader& in, const char* what, const World<D>&
     in.array(c.bond_length, what, n), in.array(c.bond_strength_factor, what, n);
     in.array(c.shear_displacement, what, n), in.array(c.normal_force, what, n);
     in.array(c.load, what, n);
-    const std::string field = std::string(particle_pairs ? "contacts" : "wall_contacts");
-    auto f = [&](const char* name) { return field + "." + name; };
+    const ListFields& f = particle_pairs ? kContactFields : kWallContactFields;
     for (std::size_t k = 0; k < c.size(); ++k) {
         const long e = long(k);
         if (c.i[k] < 0 || c.i[k] >= particles)
-            in.refuse(f("i"), "contact", e, fmt::format("particle {} is outside [0, {}]", c.i[k], particles - 1));
+            in.refuse(f.i, "contact", e, fmt::format("particle {} is outside [0, {}]", c.i[k], particles - 1));
         if (c.j[k] < 0 || c.j[k] >= j_limit)
-            in.refuse(f("j"), "contact", e,
+            in.refuse(f.j, "contact", e,
                       fmt::format("{} {} is outside [0, {}]", particle_pairs ? "particle" : "wall primitive", c.j[k], j_limit - 1));
         if (particle_pairs && c.i[k] >= c.j[k])
-            in.refuse(f("j"), "contact", e, fmt::format("the pair ({}, {}) is not ordered i < j, as the list requires", c.i[k], c.j[k]));
+            in.refuse(f.j, "contact", e, fmt::format("the pair ({}, {}) is not ordered i < j, as the list requires", c.i[k], c.j[k]));
         if (k > 0 && !(c.i[k - 1] < c.i[k] || (c.i[k - 1] == c.i[k] && c.j[k - 1] < c.j[k])))
-            in.refuse(f("i"), "contact", e, fmt::format("the pair ({}, {}) does not follow ({}, {}): the list is sorted by (i, j), each pair once",
+            in.refuse(f.i, "contact", e, fmt::format("the pair ({}, {}) does not follow ({}, {}): the list is sorted by (i, j), each pair once",
                                                         c.i[k], c.j[k], c.i[k - 1], c.j[k - 1]));
         const int pair = w.interactions.pair_index(w.particles.material[c.i[k]], material_of_j(c.j[k]));
         if (c.pair[k] != pair)
-            in.refuse(f("pair"), "contact", e, fmt::format("material pair {} where its two ends' materials give {}", c.pair[k], pair));
+            in.refuse(f.pair, "contact", e, fmt::format("material pair {} where its two ends' materials give {}", c.pair[k], pair));
         if (c.state[k] > (kBonded | kFresh | kTouching))
-            in.refuse(f("state"), "contact", e, fmt::format("state bits {} are outside [0, 7]", int(c.state[k])));
-        in.check(c.bond_length[k], f("bond_length").c_str(), "contact", e,
+            in.refuse(f.state, "contact", e, fmt::format("state bits {} are outside [0, 7]", int(c.state[k])));
+        in.check(c.bond_length[k], f.bond_length, "contact", e,
                  c.bonded(k) ? R::Range{0, R::kMaxMagnitude, "m", true} : R::Range{0, R::kMaxMagnitude, "m"});
-        in.check(c.bond_strength_factor[k], f("bond_strength_factor").c_str(), "contact", e, R::non_negative(""));
-        in.check_components(c.shear_displacement[k], f("shear_displacement").c_str(), "contact", e, R::finite("m"));
-        in.check(c.normal_force[k], f("normal_force").c_str(), "contact", e, R::finite(D == 2 ? "N/m" : "N"));
+        in.check(c.bond_strength_factor[k], f.bond_strength_factor, "contact", e, R::non_negative(""));
+        in.check_components(c.shear_displacement[k], f.shear_displacement, "contact", e, R::finite("m"));
+        in.check(c.normal_force[k], f.normal_force, "contact", e, R::finite(D == 2 ? "N/m" : "N"));
         const auto& load = c.load[k];
-        in.check_components(load.force, f("force").c_str(), "contact", e, R::finite(D == 2 ? "N/m" : "N"));
+        in.check_components(load.force, f.force, "contact", e, R::finite(D == 2 ? "N/m" : "N"));
         if constexpr (D == 2) {
-            for (real t : load.torque) in.check(t, f("torque").c_str(), "contact", e, R::finite("N m/m"));
+            for (real t : load.torque) in.check(t, f.torque, "contact", e, R::finite("N m/m"));
         } else {
-            in.check_components(load.moment, f("moment").c_str(), "contact", e, R::finite("N"));
-            for (real a : load.arm) in.check(a, f("arm").c_str(), "contact", e, R::magnitude("m"));
+            in.check_components(load.moment, f.moment, "contact", e, R::finite("N"));
+            for (real a : load.arm) in.check(a, f.arm, "contact", e, R::magnitude("m"));
         }
     }
     return c;
@@ -494,10 +506,10 @@ RunLoopState read_loop(CheckpointReader& r, std::size_t walls) {
     loop.steps_done = long(r.value<std::int64_t>());
     r.array(loop.peak_force, "peak wall forces", walls);
     r.value(loop.initial_energy), r.value(loop.kinetic_early_max), r.value(loop.kinematic_work);
-    r.check_each(loop.peak_force, "run.peak_force", "wall", R::non_negative(""));
-    r.check(loop.initial_energy, "run.initial_energy", nullptr, -1, R::finite("J"));
-    r.check(loop.kinetic_early_max, "run.kinetic_early_max", nullptr, -1, R::non_negative("J"));
-    r.check(loop.kinematic_work, "run.kinematic_work", nullptr, -1, R::finite("J"));
+    r.check_each(loop.peak_force, "run.peak_force", "wall", R::non_negative("N (2D: N/m)"));
+    r.check(loop.initial_energy, "run.initial_energy", nullptr, -1, R::finite("J (2D: J/m)"));
+    r.check(loop.kinetic_early_max, "run.kinetic_early_max", nullptr, -1, R::non_negative("J (2D: J/m)"));
+    r.check(loop.kinematic_work, "run.kinematic_work", nullptr, -1, R::finite("J (2D: J/m)"));
     return loop;
 }
 
