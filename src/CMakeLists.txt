@@ -12,6 +12,7 @@ add_library(rockdem_core STATIC
   engine/world.cpp
   engine/simd_lanes.cpp
   io/scenario_file.cpp
+  io/toml_text.cpp
   io/output.cpp
   io/checkpoint.cpp
   io/vtk_writer.cpp

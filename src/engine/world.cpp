@@ -297,8 +297,17 @@ void World<D>::prepare() {
         if (!(settings.time_step_safety > 0 && settings.time_step_safety <= 1))
             throw InputError("", "simulation.time_step_safety",
                              fmt::format("{} is outside (0, 1]", settings.time_step_safety));
-        if (!std::isfinite(estimate))
-            throw InputError("", "simulation.time_step", "\"auto\" needs contact stiffnesses > 0 to estimate the step");
+        if (!std::isfinite(estimate)) {
+            // Only free particles have a mass that the step must resolve (walls and kinematic particles none).
+            const bool none_free = std::none_of(particles.constraint.begin(), particles.constraint.end(),
+                                                [](Constraint c) { return c == Constraint::Free; });
+            throw InputError("", "simulation.time_step",
+                             none_free ? fmt::format("\"auto\" estimates the step from the particles free to move, and none "
+                                                     "of the {} is: each is \"fixed\" or has a prescribed \"velocity\" "
+                                                     "(constraint); free one, or give time_step in s",
+                                                     particles.size())
+                                       : std::string("\"auto\" needs contact stiffnesses > 0 to estimate the step"));
+        }
         dt_ = settings.time_step_safety * estimate;
     } else {
         if (!(settings.time_step > 0))

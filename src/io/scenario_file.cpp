@@ -15,6 +15,7 @@
 #include <toml++/toml.h>
 
 #include "core/error.hpp"
+#include "io/toml_text.hpp"
 #include "analysis/analytical.hpp"
 #include "scenario/cutting.hpp"
 #include "scenario/lab_test.hpp"
@@ -61,6 +62,18 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
         }
     }
     return row[b.size()];
+}
+
+/// The name in `names` nearest to `key` if it is close enough to be a typo of it ('raduis', 'simulaton'), or "".
+template <typename Names>
+std::string nearest_name(const std::string& key, const Names& names) {
+    std::string best;
+    std::size_t best_d = 100;
+    for (const std::string& c : names) {
+        const std::size_t d = edit_distance(key, c);
+        if (d < best_d) best_d = d, best = c;
+    }
+    return best_d <= std::max<std::size_t>(2, key.size() / 3) ? best : std::string();
 }
 
 int line_of(const toml::node& n) { return int(n.source().begin.line); }
@@ -201,14 +214,8 @@ public:
         for (auto&& [k, v] : t_) {
             const std::string key(k.str());
             if (known_.count(key)) continue;
-            std::string best;
-            std::size_t best_d = 100;
-            for (auto& c : known_) {
-                const std::size_t d = edit_distance(key, c);
-                if (d < best_d) best_d = d, best = c;
-            }
             std::string reason = "unknown key";
-            if (!best.empty() && best_d <= std::max<std::size_t>(2, key.size() / 3)) reason += "; did you mean '" + best + "'?";
+            if (const std::string best = nearest_name(key, known_); !best.empty()) reason += "; did you mean '" + best + "'?";
             std::string all;
             for (auto& c : known_) all += (all.empty() ? "" : ", ") + c;
             reason += " (allowed here: " + all + ")";
@@ -243,13 +250,75 @@ std::vector<const toml::table*> tables(TableReader& r, const std::string& key, b
     return out;
 }
 
+/// One part of a key path as --set and summary.json write it: `density`, or `materials[0]` for one table of
+/// an array of tables ([[materials]], in the order of the file after its includes).
+struct KeyPart {
+    std::string name;
+    std::optional<std::size_t> index;
+};
+
+/// "materials[0].density" -> {materials, 0}, {density}. nullopt if a part is empty or has a bad index.
+std::optional<std::vector<KeyPart>> split_key_path(const std::string& path) {
+    std::vector<KeyPart> parts;
+    std::size_t start = 0;
+    for (;;) {
+        const auto dot = path.find('.', start);
+        std::string part = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+        KeyPart kp;
+        if (const auto open = part.find('['); open != std::string::npos) {
+            const std::string digits = part.substr(open + 1, part.size() - open - 2);
+            if (part.back() != ']' || digits.empty() || digits.size() > 9 ||
+                digits.find_first_not_of("0123456789") != std::string::npos)
+                return std::nullopt;
+            kp.index = std::stoul(digits);
+            part.resize(open);
+        }
+        if (part.empty()) return std::nullopt;
+        kp.name = part;
+        parts.push_back(kp);
+        if (dot == std::string::npos) return parts;
+        start = dot + 1;
+    }
+}
+
+/// The line of `key` in the file ("scenario.depth", "particles[1].radius", or "walls.floor": the wall named
+/// floor), or of the deepest table on its path that the file has; 0 if none has a line (a value from --set).
+int line_of_key(const toml::table& root, const std::string& key) {
+    const std::optional<std::vector<KeyPart>> parts = split_key_path(key);
+    const toml::node* n = &root;
+    int line = 0;
+    for (const KeyPart& part : parts ? *parts : std::vector<KeyPart>{}) {
+        const toml::node* next = nullptr;
+        if (const toml::table* t = n->as_table()) {
+            next = t->get(part.name);
+        } else if (const toml::array* a = n->as_array()) {  // a wall, material, ... by its name
+            for (const toml::node& e : *a)
+                if (const toml::table* et = e.as_table(); et && et->contains("name") && (*et)["name"].value<std::string>() == part.name)
+                    next = &e;
+        }
+        if (next && part.index) next = next->is_array() && *part.index < next->as_array()->size() ? next->as_array()->get(*part.index) : nullptr;
+        if (!next) break;
+        n = next;
+        if (line_of(*n) > 0) line = line_of(*n);
+    }
+    return line;
+}
+
+/// Applies one `--set path=value` (value in TOML syntax, or a bare word taken as a string) to the parsed file.
 void apply_override(toml::table& root, const std::string& assignment) {
+    const std::string expected =
+        "--set expects section.key=value (value in TOML syntax), or name[i].key=value for the i-th [[name]] table, "
+        "e.g. materials[0].density=2700";
     const auto eq = assignment.find('=');
-    if (eq == std::string::npos || eq == 0)
-        throw InputError("--set", assignment, "expected section.key=value (value in TOML syntax)");
+    if (eq == std::string::npos || eq == 0) throw InputError("--set", assignment, expected);
     const std::string path = assignment.substr(0, eq);
     std::string value = assignment.substr(eq + 1);
+    const std::optional<std::vector<KeyPart>> parts = split_key_path(path);
+    if (!parts) throw InputError("--set", path, "empty key part or bad index: " + expected);
+    if (int(parts->size()) > kMaxTomlNesting)
+        throw InputError("--set", path, fmt::format("more than {} key parts (the nesting limit)", kMaxTomlNesting));
     toml::table parsed;
+    check_toml_nesting("v = " + value, "--set " + path);
     try {
         parsed = toml::parse("v = " + value);
     } catch (const toml::parse_error&) {
@@ -259,27 +328,46 @@ void apply_override(toml::table& root, const std::string& assignment) {
             throw InputError("--set", path, "cannot read the value '" + value + "': " + std::string(e.description()));
         }
     }
+    const toml::node& v = *parsed.get("v");
     toml::table* t = &root;
-    std::size_t start = 0;
-    for (;;) {
-        const auto dot_pos = path.find('.', start);
-        const std::string part = path.substr(start, dot_pos == std::string::npos ? std::string::npos : dot_pos - start);
-        if (part.empty()) throw InputError("--set", path, "empty key part");
-        if (dot_pos == std::string::npos) {
-            t->insert_or_assign(part, *parsed.get("v"));
+    std::string so_far;  // the path down to the current part
+    for (std::size_t k = 0; k < parts->size(); ++k) {
+        const KeyPart& part = (*parts)[k];
+        const bool last = k + 1 == parts->size();
+        so_far += (k ? "." : "") + part.name;
+        toml::node* next = t->get(part.name);
+        if (part.index) {
+            const toml::array* a = next ? next->as_array() : nullptr;
+            if (!a || !a->is_array_of_tables())
+                throw InputError("--set", path, fmt::format("'{}' is not an array of tables [[{}]] in the scenario, so "
+                                                            "{}[{}] names nothing", so_far, part.name, so_far, *part.index));
+            if (*part.index >= a->size())
+                throw InputError("--set", path, fmt::format("index {} is out of range: the scenario has {} [[{}]] table{} "
+                                                            "(indices 0 to {})", *part.index, a->size(), part.name,
+                                                            a->size() == 1 ? "" : "s", a->size() - 1));
+            so_far += fmt::format("[{}]", *part.index);
+            next = next->as_array()->get(*part.index);
+        } else if (next && next->is_array_of_tables() && !(last && v.is_array_of_tables())) {
+            throw InputError("--set", path, fmt::format("'{}' is an array of tables [[{}]]: name one of its {} tables "
+                                                        "by its index, e.g. {}[0].{}", so_far, part.name, next->as_array()->size(),
+                                                        so_far, last ? "KEY" : path.substr(so_far.size() + 1)));
+        }
+        if (last) {
+            if (next && next->is_table() && !v.is_table())
+                throw InputError("--set", path, fmt::format("'{}' is a table and cannot be set to a value: name a key in "
+                                                            "it, {}.KEY=VALUE; {}", so_far, so_far, expected));
+            if (part.index) *next->as_table() = *v.as_table();
+            else t->insert_or_assign(part.name, v);
             return;
         }
-        toml::node* next = t->get(part);
         if (!next) {
-            t->insert(part, toml::table{});
-            next = t->get(part);
+            t->insert(part.name, toml::table{});
+            next = t->get(part.name);
         }
-        if (!next->is_table()) throw InputError("--set", path, "'" + part + "' is not a table");
+        if (!next->is_table()) throw InputError("--set", path, "'" + so_far + "' is not a table");
         t = next->as_table();
-        start = dot_pos + 1;
     }
 }
-
 
 /// `include = ["other.toml", ...]`: merge other files into this one. Arrays of tables ([[materials]],
 /// [[interactions]], ...) are concatenated, included first; in tables, the including file's keys win.
@@ -322,14 +410,34 @@ void apply_includes(toml::table& root, const std::string& file_name, int depth) 
         if (!in) throw InputError(file_name, "include", "cannot open '" + path + "'", line);
         std::stringstream ss;
         ss << in.rdbuf();
-        toml::table other;
-        try {
-            other = toml::parse(ss.str(), path);
-        } catch (const toml::parse_error& e) {
-            throw InputError(path, "", "TOML syntax error: " + std::string(e.description()), int(e.source().begin.line));
-        }
+        toml::table other = parse_toml(ss.str(), path);
         apply_includes(other, path, depth + 1);
         merge_into(root, other);
+    }
+}
+
+/// The top-level tables of a scenario file, as they are written.
+const std::vector<std::string> kTopLevelTables = {"[simulation]", "[[materials]]", "[[interactions]]", "[specimen]",
+                                                  "[[particles]]", "[[walls]]", "[bonding]", "[output]", "[scenario]"};
+
+/// Every top-level name must be one of kTopLevelTables. Checked first: a misspelt header ([simulaton],
+/// [specimn]) would otherwise be reported as the table it was meant to be, missing.
+void check_top_level_names(const toml::table& root, const std::string& file) {
+    std::vector<std::string> names;
+    std::string allowed;
+    for (const std::string& written : kTopLevelTables) {
+        names.push_back(written.substr(written.find_first_not_of('['), written.find(']') - written.find_first_not_of('[')));
+        allowed += (allowed.empty() ? "" : ", ") + written;
+    }
+    for (auto&& [k, v] : root) {
+        const std::string key(k.str());
+        if (std::find(names.begin(), names.end(), key) != names.end()) continue;
+        std::string reason = v.is_table()             ? "unknown table [" + key + "]"
+                             : v.is_array_of_tables() ? "unknown table [[" + key + "]]"
+                                                      : "unknown key";
+        if (const std::string best = nearest_name(key, names); !best.empty())
+            reason += "; did you mean " + kTopLevelTables[std::size_t(std::find(names.begin(), names.end(), best) - names.begin())] + "?";
+        throw InputError(file, key, reason + " (allowed at the top level: " + allowed + ")", line_of(v));
     }
 }
 
@@ -871,14 +979,10 @@ bool read_specimen(TableReader& root, World<D>& w, Scenario& sc,
 }  // namespace
 
 Scenario read_scenario(const std::string& text, const std::string& file_name, const std::vector<std::string>& overrides) {
-    toml::table root_table;
-    try {
-        root_table = toml::parse(text, file_name);
-    } catch (const toml::parse_error& e) {
-        throw InputError(file_name, "", "TOML syntax error: " + std::string(e.description()), int(e.source().begin.line));
-    }
+    toml::table root_table = parse_toml(text, file_name);
     apply_includes(root_table, file_name, 0);
     for (const auto& o : overrides) apply_override(root_table, o);
+    check_top_level_names(root_table, file_name);
 
     Scenario sc;
     sc.file = file_name;
@@ -890,7 +994,8 @@ Scenario read_scenario(const std::string& text, const std::string& file_name, co
     } echo(&sc.inputs);
     TableReader root(root_table, "", file_name);
     const toml::node* sim = root.node("simulation");
-    if (!sim || !sim->is_table()) root.fail("simulation", "missing: a [simulation] table is needed");
+    if (!sim) root.fail("simulation", "missing: a [simulation] table is needed");
+    if (!sim->is_table()) root.fail("simulation", "must be a table [simulation]");
     const toml::node* dim = sim->as_table()->get("dimension");
     if (!dim || !dim->is_integer() || (*dim->value<int64_t>() != 2 && *dim->value<int64_t>() != 3))
         throw InputError(file_name, "simulation.dimension", "missing or not 2 or 3 (2: discs per metre, 3: spheres)",
@@ -925,8 +1030,11 @@ Scenario read_scenario(const std::string& text, const std::string& file_name, co
             finish(w, std::integral_constant<int, 3>{});
         }
     } catch (const InputError& e) {
-        if (!e.file().empty()) throw;
-        throw InputError(file_name, e.key(), e.reason());
+        // The checks of the world and the experiment, which relate keys to each other (a depth of cut beyond
+        // the specimen, r_min > r_max, a particle inside a wall), know the key but not the file: give both,
+        // with the key's line.
+        if (!e.file().empty() && (e.file() != file_name || e.line() > 0)) throw;
+        throw InputError(file_name, e.key(), e.reason(), e.line() > 0 ? e.line() : line_of_key(root_table, e.key()));
     }
     return sc;
 }

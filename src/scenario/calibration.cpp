@@ -14,6 +14,7 @@
 
 #include "core/error.hpp"
 #include "io/scenario_file.hpp"
+#include "io/toml_text.hpp"
 #include "scenario/builtin.hpp"
 #include "scenario/run.hpp"
 
@@ -64,14 +65,6 @@ seed = 1
 )";
 
 
-toml::table parse(const std::string& text, const std::string& file) {
-    try {
-        return toml::parse(text, file);
-    } catch (const toml::parse_error& e) {
-        throw InputError(file, "", "TOML syntax error: " + std::string(e.description()), int(e.source().begin.line));
-    }
-}
-
 void apply_includes(toml::table& root, const std::string& file, int depth) {
     const toml::node* inc = root.get("include");
     if (!inc) return;
@@ -94,7 +87,7 @@ void apply_includes(toml::table& root, const std::string& file, int depth) {
         if (!in) throw InputError(file, "include", "cannot open '" + path + "'");
         std::stringstream ss;
         ss << in.rdbuf();
-        toml::table other = parse(ss.str(), path);
+        toml::table other = parse_toml(ss.str(), path);
         apply_includes(other, path, depth + 1);
         merge_scenario_tables(root, other);
     }
@@ -124,7 +117,7 @@ Problem make_problem(const CalibrationOptions& opt) {
     pb.options = opt;
     const std::string input = opt.scenario_file.empty() ? std::string("calibration start") : opt.scenario_file;
     const std::string text = opt.scenario_text.empty() ? default_calibration_scenario(opt.dimension == 3 ? 3 : 2) : opt.scenario_text;
-    pb.root = parse(text, input);
+    pb.root = parse_toml(text, input);
     apply_includes(pb.root, opt.scenario_file.empty() ? std::string("./start.toml") : opt.scenario_file, 0);
     pb.file = opt.scenario_file.empty() ? std::string("calibration-trial.toml")
                                         : (fs::path(opt.scenario_file).parent_path() / "calibration-trial.toml").string();

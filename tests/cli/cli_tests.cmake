@@ -45,6 +45,12 @@ add_test(NAME cli.sweep_cutting
                  -DOUT=${_cli_out}/sweep_cutting -P ${_cli_dir}/check_sweep.cmake)
 set_tests_properties(cli.sweep_cutting PROPERTIES LABELS cli TIMEOUT 300)
 
+# --set and sweep --vary on one table of an array of tables: materials[0].density, interactions[0].*.
+add_test(NAME cli.set_array_of_tables
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rockdem> -DSCENARIO=${PROJECT_SOURCE_DIR}/examples/bond_tension.toml
+                 -DOUT=${_cli_out}/set_array_of_tables -P ${_cli_dir}/check_set_array_of_tables.cmake)
+set_tests_properties(cli.set_array_of_tables PROPERTIES LABELS cli TIMEOUT 120)
+
 # summary.json's stepping time without the first step (bench/peers reads it), after 300 steps and after 1.
 foreach(_steps 300 1)
   add_test(NAME cli.stepping_time_${_steps}

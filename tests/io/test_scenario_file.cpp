@@ -15,6 +15,7 @@
 
 #include "core/error.hpp"
 #include "io/scenario_file.hpp"
+#include "io/toml_text.hpp"
 
 namespace rockdem {
 namespace {
@@ -305,7 +306,52 @@ TEST(ScenarioFile, UnknownKeySuggestsTheNearestKnownOne) {
     expect_input_error(edit(kValid2D, "duration = 5e-6", "duraton = 5e-6"), "simulation.duration",
                        {"missing", "unknown key 'duraton'", "did you mean 'duration'?"});
     // An unknown top-level table.
-    expect_input_error(kValid2D + "\n[bondng]\ngap_tolerance = 1e-6\n", "bondng", {"unknown key", "did you mean 'bonding'?"});
+    expect_input_error(kValid2D + "\n[bondng]\ngap_tolerance = 1e-6\n", "bondng",
+                       {"unknown table [bondng]; did you mean [bonding]?", "allowed at the top level: [simulation]"});
+}
+
+TEST(ScenarioFile, MisspeltTableHeaderIsUnknownNotTheTableMissing) {
+    // Reported where it is, as unknown, before the table it was meant to be is found missing.
+    const std::string text = edit(kValid2D, "[simulation]", "[simulaton]");
+    const std::string what = expect_input_error(text, "simulaton", {"unknown table [simulaton]; did you mean [simulation]?"});
+    EXPECT_EQ(what.rfind(fmt::format("bad.toml:{}: simulaton: ", line_of(text, "[simulaton]")), 0), 0u) << what;
+    expect_input_error(edit(kValid2D, "[[materials]]", "[[material]]"), "material",
+                       {"unknown table [[material]]; did you mean [[materials]]?"});
+    // [specimn] in a file without [[particles]]: not "at least one [[particles]] table is needed".
+    const std::string specimen = R"([simulation]
+dimension = 2
+duration = 1e-6
+[[materials]]
+name = "rock"
+density = 2650.0
+[[interactions]]
+materials = ["rock", "rock"]
+normal_stiffness = 2e10
+[specimn]
+material = "rock"
+)";
+    expect_input_error(specimen, "specimn", {"unknown table [specimn]; did you mean [specimen]?"});
+    // A name far from every table gets no suggestion.
+    const std::string far = expect_input_error("zzzzzz = 1\n" + kValid2D, "zzzzzz", {"unknown key (allowed at the top level:"});
+    EXPECT_EQ(far.find("did you mean"), std::string::npos) << far;
+    // A simulation that is not a table is not "missing".
+    expect_input_error("simulation = 5\n", "simulation", {"must be a table [simulation]"});
+}
+
+TEST(ScenarioFile, AutoTimeStepWithNoParticleFreeToMove) {
+    // "auto" estimates the step from the free particles' masses: with every particle kinematic there are none.
+    std::string all_fixed = edit(kValid2D, "time_step = 2e-8\n", "");
+    all_fixed = edit(all_fixed, "radius = 0.001\n", "radius = 0.001\nconstraint = \"fixed\"\n");
+    all_fixed = edit(all_fixed, "velocity = [-1.0, 0.0]\nradius = 0.001\n",
+                     "velocity = [-1.0, 0.0]\nradius = 0.001\nconstraint = \"velocity\"\n");
+    const std::string what = expect_input_error(
+        all_fixed, "simulation.time_step",
+        {"none of the 2 is: each is \"fixed\" or has a prescribed \"velocity\"", "give time_step in s"});
+    EXPECT_EQ(what.find("stiffnesses"), std::string::npos) << what;
+    EXPECT_EQ(what.rfind(fmt::format("bad.toml:{}: ", line_of(all_fixed, "[simulation]")), 0), 0u) << what;
+    // One free particle is enough; a fixed step needs no estimate.
+    EXPECT_NO_THROW(read_scenario(edit(all_fixed, "constraint = \"velocity\"", "constraint = \"free\""), "ok.toml"));
+    EXPECT_NO_THROW(read_scenario(all_fixed, "ok.toml", {"simulation.time_step=1e-8"}));
 }
 
 TEST(ScenarioFile, WrongType) {
@@ -391,13 +437,177 @@ TEST(ScenarioFile, TomlSyntaxError) {
     }
 }
 
+// ---- nesting: a file nested 60,000 deep overflowed the stack in toml++ (it recurses) -------------------
+
+std::string repeat(const std::string& s, int n) {
+    std::string out;
+    for (int k = 0; k < n; ++k) out += s;
+    return out;
+}
+
+TEST(ScenarioFile, DeepNestingIsRefusedBeforeParsing) {
+    const int n = 60000;
+    const std::string dotted = "a" + repeat(".a", n - 1);
+    const std::vector<std::string> deep = {
+        "[" + dotted + "]\nx = 1\n",                                          // a table header
+        "[[" + dotted + "]]\nx = 1\n",                                        // an array of tables
+        dotted + " = 1\n",                                                     // a dotted key
+        "a = " + std::string(n, '[') + std::string(n, ']') + "\n",             // arrays
+        "a = " + repeat("{b = ", n) + "1" + std::string(n, '}') + "\n",        // inline tables
+        "a = {" + dotted + " = 1}\n",                                          // a dotted key in an inline table
+        "a = [" + repeat("{b = [", n / 2) + repeat("]}", n / 2) + "]\n",       // both
+    };
+    for (const std::string& tail : deep) {
+        const std::string text = kValid2D + "\n" + tail;
+        try {
+            read_scenario(text, "deep.toml");
+            ADD_FAILURE() << "loaded: " << tail.substr(0, 40);
+        } catch (const InputError& e) {
+            EXPECT_EQ(std::string(e.what()),
+                      fmt::format("deep.toml:{}: tables, dotted keys, arrays and inline tables nest more than 100 levels "
+                                  "deep (the limit; scenarios need at most 6)",
+                                  line_of(text, tail)));
+        }
+    }
+    // The limit exactly: 100 levels parse (and are then an unknown key), 101 do not.
+    const std::string hundred = "[" + repeat("b.", 49) + "b]\n" + "a" + repeat(".a", 48) + " = [1]\n";
+    EXPECT_NO_THROW(check_toml_nesting(hundred, "x.toml"));
+    expect_input_error(kValid2D + hundred, "b", {"unknown table [b]"});
+    EXPECT_THROW(check_toml_nesting(edit(hundred, "[1]", "[[1]]"), "x.toml"), InputError);
+    EXPECT_THROW(check_toml_nesting("[" + repeat("b.", 100) + "b]\n", "x.toml"), InputError);
+    // Brackets, braces and dots in strings and comments do not nest; a quoted key's dots are one part.
+    const std::string quoted = "a = \"" + repeat("[{.", 200) + "\"\n" +         // a basic string
+                               "b = '" + repeat("[", 200) + "'\n" +             // a literal string
+                               "# " + repeat("[", 200) + "\n" +                 // a comment
+                               "c = \"\"\"\n\\\"\"\"\n" + repeat("{", 200) + "\"\"\"\n" +  // multi-line, \" inside
+                               "d = '''" + repeat("[", 200) + "'''\n" +         // multi-line literal
+                               "\"" + repeat("x.", 200) + "\" = 1\n" +          // a quoted key
+                               "[\"" + repeat("y.", 200) + "\"]\n";             // a quoted table name
+    EXPECT_NO_THROW(check_toml_nesting(quoted, "x.toml"));
+    EXPECT_NO_THROW((void)toml::parse(quoted));
+    // An included file and a --set value are checked too.
+    const std::filesystem::path dir = std::filesystem::temp_directory_path() / "rockdem_test_deep_include";
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir / "deep.toml") << "[" << dotted << "]\n";
+    try {
+        read_scenario("include = \"deep.toml\"\n" + kValid2D, (dir / "main.toml").string());
+        ADD_FAILURE() << "loaded";
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.file(), (dir / "deep.toml").string());
+        EXPECT_EQ(e.line(), 1);
+    }
+    std::filesystem::remove_all(dir);
+    EXPECT_THROW(read_scenario(kValid2D, "x.toml", {"simulation.gravity=" + std::string(n, '[')}), InputError);
+    expect_input_error(kValid2D, dotted, {"more than 100 key parts"}, {dotted + "=1"}, "--set");
+}
+
+// ---- the checks that relate keys name the line of the key --------------------------------------------
+
+TEST(ScenarioFile, CrossChecksNameTheLineOfTheirKey) {
+    // A particle inside a wall: the line of that wall's table.
+    const std::string inside = edit(kValid2D, "point = [0.0, -0.01]", "point = [0.0, -0.0003]");
+    std::string what = expect_input_error(inside, "walls.floor", {"particle 0 starts inside the wall"});
+    EXPECT_EQ(what.rfind(fmt::format("bad.toml:{}: walls.floor: ", line_of(inside, "[[walls]]")), 0), 0u) << what;
+    // A fixed step above the critical one: the line of time_step.
+    const std::string step = edit(kValid2D, "time_step = 2e-8", "time_step = 1e-6");
+    what = expect_input_error(step, "simulation.time_step", {"above the critical time step"});
+    EXPECT_EQ(what.rfind(fmt::format("bad.toml:{}: ", line_of(step, "time_step = 1e-6")), 0), 0u) << what;
+    // No interaction for the wall's material: the line of the [[interactions]].
+    const std::string no_pair = edit(kValid2D, "normal = [0.0, 1.0]\nmaterial = \"rock\"", "normal = [0.0, 1.0]\nmaterial = \"steel\"") +
+                                "\n[[materials]]\nname = \"steel\"\ndensity = 7800.0\n";
+    what = expect_input_error(no_pair, "interactions", {"no contact parameters for materials 'rock' and 'steel'"});
+    EXPECT_EQ(what.rfind(fmt::format("bad.toml:{}: ", line_of(no_pair, "[[interactions]]")), 0), 0u) << what;
+    // Grips that leave no free length in a direct tension test: the line of grip_thickness.
+    const std::string tension = R"([simulation]
+dimension = 2
+steps = 10
+[[materials]]
+name = "rock"
+density = 2650.0
+[[interactions]]
+materials = ["rock", "rock"]
+normal_stiffness = 2e10
+[specimen]
+material = "rock"
+size = [0.01, 0.02]
+radius_min = 0.0008
+radius_max = 0.001
+count = 30
+growth_sweeps = 10
+relaxation_sweeps = 0
+[scenario]
+type = "tension"
+grip_thickness = 0.01
+)";
+    what = expect_input_error(tension, "scenario.grip_thickness", {"grips leave no free length"});
+    EXPECT_EQ(what.rfind(fmt::format("bad.toml:{}: ", line_of(tension, "grip_thickness")), 0), 0u) << what;
+    // r_max < r_min (the packing's check): the line of radius_max.
+    const std::string radii = edit(tension, "radius_max = 0.001", "radius_max = 0.0005");
+    what = expect_input_error(radii, "specimen.radius_max", {"is smaller than r_min"});
+    EXPECT_EQ(what.rfind(fmt::format("bad.toml:{}: ", line_of(radii, "radius_max")), 0), 0u) << what;
+    // A key set by --set has no line of its own: the line of its table.
+    what = expect_input_error(kValid2D, "walls.floor", {"starts inside the wall"}, {"walls[0].point=[0.0, -0.0003]"});
+    EXPECT_EQ(what.rfind(fmt::format("bad.toml:{}: walls.floor: ", line_of(kValid2D, "[[walls]]")), 0), 0u) << what;
+}
+
 TEST(ScenarioFile, SetOverridesChangeValues) {
     Scenario sc = read_scenario(kValid2D, "x.toml", {"simulation.duration=0.002"});
     EXPECT_EQ(sc.control.duration, 0.002);
     Scenario plain = read_scenario(kValid2D, "x.toml");
     EXPECT_EQ(plain.control.duration, 5e-6);
-    // Arrays of tables ([[particles]]) cannot be addressed.
-    expect_input_error(kValid2D, "particles.0.radius", {"'particles' is not a table"}, {"particles.0.radius=0.002"}, "--set");
+    // An array of tables ([[particles]]) is addressed by index, particles[0].radius, not as a table.
+    expect_input_error(kValid2D, "particles.radius",
+                       {"'particles' is an array of tables [[particles]]: name one of its 2 tables", "particles[0].radius"},
+                       {"particles.radius=0.002"}, "--set");
+}
+
+TEST(ScenarioFile, SetReachesOneTableOfAnArrayOfTables) {
+    // The syntax of summary.json's inputs: materials[0].density, interactions[0].friction_coefficient, ...
+    Scenario sc = read_scenario(kValid2D, "x.toml",
+                                {"materials[0].density=2700", "interactions[0].friction_coefficient=0.3",
+                                 "interactions[0].bond_tensile_strength=2e5", "walls[0].velocity=[0.0, 1.5]",
+                                 "particles[1].radius=0.0009"});
+    const World<2>& w = *std::get<std::unique_ptr<World<2>>>(sc.world);
+    EXPECT_EQ(w.materials[0].density, 2700.0);
+    EXPECT_EQ(w.interactions.get(0, 0).friction_coefficient, 0.3);
+    EXPECT_EQ(w.interactions.get(0, 0).bond_tensile_strength, 2e5);
+    EXPECT_EQ(w.walls[0].velocity[1], 1.5);
+    EXPECT_EQ(w.particles.radius[1], 0.0009);
+    EXPECT_EQ(w.particles.radius[0], 0.001);
+    EXPECT_EQ(sc.inputs["materials[0].density"], 2700.0);
+    EXPECT_EQ(sc.inputs["interactions[0].friction_coefficient"], 0.3);
+    // A whole table can be replaced by an inline table.
+    sc = read_scenario(kValid2D, "x.toml", {"materials[0]={name = \"rock\", density = 3000.0}"});
+    EXPECT_EQ(std::get<std::unique_ptr<World<2>>>(sc.world)->materials[0].density, 3000.0);
+    // The value is checked as in the file.
+    expect_input_error(kValid2D, "materials.density", {"-1 is outside (0, inf] kg/m^3"}, {"materials[0].density=-1"});
+    // An index out of range says how many tables there are.
+    expect_input_error(kValid2D, "materials[1].density",
+                       {"index 1 is out of range: the scenario has 1 [[materials]] table (indices 0 to 0)"},
+                       {"materials[1].density=2700"}, "--set");
+    expect_input_error(kValid2D, "particles[2].radius", {"index 2 is out of range: the scenario has 2 [[particles]] tables"},
+                       {"particles[2].radius=1"}, "--set");
+    // An index on what is not an array of tables, and malformed indices.
+    expect_input_error(kValid2D, "simulation[0].duration", {"'simulation' is not an array of tables"},
+                       {"simulation[0].duration=1"}, "--set");
+    for (const std::string bad : {"materials[].density=1", "materials[x].density=1", "materials[0.density=1",
+                                  "materials[-1].density=1", "materials..density=1"})
+        expect_input_error(kValid2D, bad.substr(0, bad.find('=')), {"empty key part or bad index", "materials[0].density"},
+                           {bad}, "--set");
+}
+
+TEST(ScenarioFile, SetATableToAValueIsRefused) {
+    // --set simulation=5 would replace the table: say so, not that [simulation] is missing.
+    expect_input_error(kValid2D, "simulation",
+                       {"'simulation' is a table and cannot be set to a value", "simulation.KEY=VALUE",
+                        "--set expects section.key=value"},
+                       {"simulation=5"}, "--set");
+    expect_input_error(kValid2D, "materials[0]", {"'materials[0]' is a table and cannot be set to a value"},
+                       {"materials[0]=5"}, "--set");
+    expect_input_error(kValid2D, "walls", {"'walls' is an array of tables [[walls]]", "walls[0].KEY"}, {"walls=1"}, "--set");
+    // A key that is a table where the file has a value.
+    expect_input_error(kValid2D, "simulation.duration.x", {"'simulation.duration' is not a table"},
+                       {"simulation.duration.x=1"}, "--set");
 }
 
 TEST(ScenarioFile, SetOverridesOfSeveralKinds) {
@@ -417,7 +627,7 @@ TEST(ScenarioFile, SetOverridesOfSeveralKinds) {
     // Overrides are checked like the file: a typo, a bad value, a malformed assignment.
     expect_input_error(kValid2D, "simulation.duraton", {"unknown key", "did you mean 'duration'?"}, {"simulation.duraton=1e-3"});
     expect_input_error(kValid2D, "simulation.duration", {"-1 is outside (0, inf] s"}, {"simulation.duration=-1"});
-    expect_input_error(kValid2D, "nonsense", {"expected section.key=value"}, {"nonsense"}, "--set");
+    expect_input_error(kValid2D, "nonsense", {"--set expects section.key=value"}, {"nonsense"}, "--set");
 }
 
 TEST(ScenarioFile, LoadFromDiskNamesAMissingFile) {
