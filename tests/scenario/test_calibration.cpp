@@ -151,5 +151,24 @@ TEST(Calibration, ContradictoryInputIsAnError) {
     EXPECT_THROW(calibrate(t, o), InputError);
 }
 
+TEST(Calibration, DeeplyNestedStartingScenarioIsRefusedBeforeParsing) {
+    // A table header 60,000 levels deep overflowed the stack in the TOML parser.
+    CalibrationOptions o = small_options("deep");
+    std::string header = "a";
+    for (int k = 1; k < 60000; ++k) header += ".a";
+    o.scenario_text = "[" + header + "]\n";
+    CalibrationTargets t;
+    t.youngs_modulus = 14e9;
+    t.compressive_strength = 60e6;
+    t.tensile_strength = 10e6;
+    try {
+        calibrate(t, o);
+        FAIL() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.line(), 1);
+        EXPECT_NE(std::string(e.what()).find("nest more than 100 levels deep"), std::string::npos) << e.what();
+    }
+}
+
 }  // namespace
 }  // namespace rockdem
