@@ -293,10 +293,12 @@ int line_of_key(const toml::table& root, const std::string& key) {
             next = t->get(part.name);
         } else if (const toml::array* a = n->as_array()) {  // a wall, material, ... by its name
             for (const toml::node& e : *a)
-                if (const toml::table* et = e.as_table(); et && et->contains("name") && (*et)["name"].value<std::string>() == part.name)
-                    next = &e;
+                if (const toml::table* et = e.as_table(); et && (*et)["name"].value<std::string>() == part.name) next = &e;
         }
-        if (next && part.index) next = next->is_array() && *part.index < next->as_array()->size() ? next->as_array()->get(*part.index) : nullptr;
+        if (next && part.index) {
+            const toml::array* a = next->as_array();
+            next = a && *part.index < a->size() ? a->get(*part.index) : nullptr;
+        }
         if (!next) break;
         n = next;
         if (line_of(*n) > 0) line = line_of(*n);
@@ -317,8 +319,12 @@ void apply_override(toml::table& root, const std::string& assignment) {
     if (!parts) throw InputError("--set", path, "empty key part or bad index: " + expected);
     if (int(parts->size()) > kMaxTomlNesting)
         throw InputError("--set", path, fmt::format("more than {} key parts (the nesting limit)", kMaxTomlNesting));
+    try {
+        check_toml_nesting("v = " + value, "--set");
+    } catch (const InputError& e) {
+        throw InputError("--set", path, "the value: " + e.reason());
+    }
     toml::table parsed;
-    check_toml_nesting("v = " + value, "--set " + path);
     try {
         parsed = toml::parse("v = " + value);
     } catch (const toml::parse_error&) {
@@ -416,27 +422,29 @@ void apply_includes(toml::table& root, const std::string& file_name, int depth) 
     }
 }
 
-/// The top-level tables of a scenario file, as they are written.
-const std::vector<std::string> kTopLevelTables = {"[simulation]", "[[materials]]", "[[interactions]]", "[specimen]",
-                                                  "[[particles]]", "[[walls]]", "[bonding]", "[output]", "[scenario]"};
+/// The top-level tables of a scenario file.
+const std::vector<std::string> kTopLevelTables = {"simulation", "materials", "interactions", "specimen", "particles",
+                                                  "walls",      "bonding",   "output",       "scenario"};
+
+/// How a top-level table is written: [simulation], or [[materials]] for an array of tables.
+std::string header_of(const std::string& name) {
+    const bool array = name == "materials" || name == "interactions" || name == "particles" || name == "walls";
+    return array ? "[[" + name + "]]" : "[" + name + "]";
+}
 
 /// Every top-level name must be one of kTopLevelTables. Checked first: a misspelt header ([simulaton],
 /// [specimn]) would otherwise be reported as the table it was meant to be, missing.
 void check_top_level_names(const toml::table& root, const std::string& file) {
-    std::vector<std::string> names;
-    std::string allowed;
-    for (const std::string& written : kTopLevelTables) {
-        names.push_back(written.substr(written.find_first_not_of('['), written.find(']') - written.find_first_not_of('[')));
-        allowed += (allowed.empty() ? "" : ", ") + written;
-    }
     for (auto&& [k, v] : root) {
         const std::string key(k.str());
-        if (std::find(names.begin(), names.end(), key) != names.end()) continue;
+        if (std::find(kTopLevelTables.begin(), kTopLevelTables.end(), key) != kTopLevelTables.end()) continue;
         std::string reason = v.is_table()             ? "unknown table [" + key + "]"
                              : v.is_array_of_tables() ? "unknown table [[" + key + "]]"
                                                       : "unknown key";
-        if (const std::string best = nearest_name(key, names); !best.empty())
-            reason += "; did you mean " + kTopLevelTables[std::size_t(std::find(names.begin(), names.end(), best) - names.begin())] + "?";
+        if (const std::string best = nearest_name(key, kTopLevelTables); !best.empty())
+            reason += "; did you mean " + header_of(best) + "?";
+        std::string allowed;
+        for (const std::string& name : kTopLevelTables) allowed += (allowed.empty() ? "" : ", ") + header_of(name);
         throw InputError(file, key, reason + " (allowed at the top level: " + allowed + ")", line_of(v));
     }
 }
