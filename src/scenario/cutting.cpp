@@ -148,6 +148,21 @@ real mesh_width_below(const TriangleMesh& mesh, real level) {
     return hi > lo ? hi - lo : 0.0;
 }
 
+std::vector<real> forces_before_chips(const std::vector<real>& time, const std::vector<real>& cutting_force,
+                                      const std::vector<real>& chip_time) {
+    std::vector<real> before;
+    std::size_t s = 0;  // the first sample after the previous check that found a chip
+    real peak = 0;
+    for (std::size_t k = 0; k < chip_time.size(); ++k) {
+        if (k == 0 || chip_time[k] != chip_time[k - 1]) {  // a new check: a new interval
+            peak = 0;
+            for (; s < time.size() && time[s] <= chip_time[k]; ++s) peak = std::max(peak, cutting_force[s]);
+        }
+        before.push_back(peak);
+    }
+    return before;
+}
+
 namespace {
 
 template <int D>
@@ -388,6 +403,8 @@ void CuttingTest<D>::find_chips(const World<D>& world) {
         ++new_count[fr];
         new_area[fr] += particle_measure<D>(p.radius[i]);
     }
+    // The chips found at this check share the force before them (forces_before_chips).
+    bool found = false;
     for (Index fr = 0; fr < f.count(); ++fr)
         if (new_count[fr] >= spec_.min_chip_particles) {
             ChipEvent e;
@@ -397,8 +414,9 @@ void CuttingTest<D>::find_chips(const World<D>& world) {
             e.area = new_area[fr];
             e.cutting_force_peak = peak_since_chip_;
             chips_.push_back(e);
-            peak_since_chip_ = 0;
+            found = true;
         }
+    if (found) peak_since_chip_ = 0;
 }
 
 template <int D>
@@ -489,6 +507,21 @@ nlohmann::json CuttingTest<D>::results(const World<D>& world) const {
         chips.push_back({{"time", c.time}, {"tool_travel", c.tool_travel}, {"particles", c.particles}, {"area", c.area},
                          {"peak_cutting_force_before", c.cutting_force_peak}});
     j["chips"] = chips;
+    // The force before each chip (forces_before_chips): the paper compares Evans with the second chip's.
+    std::vector<real> chip_time;
+    for (const auto& c : chips_) chip_time.push_back(c.time);
+    const std::vector<real> before = forces_before_chips(time_, cutting_force_, chip_time);
+    real mean_before = 0;
+    for (real f : before) mean_before += f;
+    if (!before.empty()) mean_before /= real(before.size());
+    j["chip_peak_forces"] = before;
+    j["second_chip_peak_force"] = before.size() >= 2 ? nlohmann::json(before[1]) : nlohmann::json();
+    j["time_of_second_chip"] = before.size() >= 2 ? nlohmann::json(chips_[1].time) : nlohmann::json();
+    j["mean_chip_peak_force"] = before.empty() ? nlohmann::json() : nlohmann::json(mean_before);
+    j["chip_peak_note"] =
+        "the force before a chip: the largest cutting force from the previous fragment check that found a chip to the "
+        "check that found this one; a chip: a loose bonded fragment of at least min_chip_particles particles. The paper "
+        "compares Evans (1) with the second chip's (0.8 MN/m at t = 6.5 ms), not with the peak cutting force";
     // Fragment size distribution at the end (particles per fragment).
     const Fragments f = find_fragments<D>(world.particles.size(), world.contacts);
     std::map<long, long> histogram;
@@ -537,6 +570,18 @@ std::string CuttingTest<D>::result_table(const World<D>& world) const {
     s += fmt::format("  simulated mean cutting force  {:8.4g} {}\n", r["mean_cutting_force"].get<double>() / 1e6, unit);
     s += fmt::format("  simulated peak / mean normal  {:8.4g} / {:.4g} {}\n", r["peak_normal_force"].get<double>() / 1e6,
                      r["mean_normal_force"].get<double>() / 1e6, unit);
+    std::string before;
+    for (const auto& f : r["chip_peak_forces"]) before += fmt::format("{}{:.3g}", before.empty() ? "" : ", ", f.get<double>() / 1e6);
+    s += fmt::format("  force before each chip        {} {} ({} chip{})\n", before.empty() ? "-" : before, unit, chips_.size(),
+                     chips_.size() == 1 ? "" : "s");
+    if (r["second_chip_peak_force"].is_null())
+        s += "  force before the second chip  - (fewer than 2 chips)\n";
+    else
+        s += fmt::format("  force before the second chip  {:8.4g} {} at t = {:.4g} ms\n",
+                         r["second_chip_peak_force"].get<double>() / 1e6, unit, r["time_of_second_chip"].get<double>() * 1e3);
+    if (!r["mean_chip_peak_force"].is_null())
+        s += fmt::format("  mean force before a chip      {:8.4g} {}\n", r["mean_chip_peak_force"].get<double>() / 1e6, unit);
+    s += "  the paper compared Evans (1) with the force before the second chip (0.8 MN/m at 6.5 ms), not with the peak\n";
     s += fmt::format("  Evans (1), sigma_t = {:.4g} MPa  {:8.4g} {}\n", spec_.rock_tensile_strength / 1e6,
                      r["evans_force"].get<double>() / 1e6, unit);
     if (r.contains("nishimatsu_force")) {

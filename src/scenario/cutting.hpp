@@ -91,8 +91,19 @@ struct ChipEvent {
     real tool_travel = 0;   ///< tool displacement at the split [m]
     long particles = 0;
     real area = 0;          ///< total particle area (2D, m^2) or volume (3D, m^3)
-    real cutting_force_peak = 0;  ///< the largest cutting force since the previous chip [N/m]
+    real cutting_force_peak = 0;  ///< the force before the chip (forces_before_chips) [N/m]
 };
+
+/// The force before each chip, the figure the paper compares with Evans ("the peak value corresponding to the
+/// splitting of the second chip"). A chip is a bonded fragment of at least `min_chip_particles` particles that
+/// has come loose from the supported rock (smaller loose fragments are crumbs, not chips); it is found at a
+/// fragment check, every `fragment_interval` steps, and its time is that check's. The force before chip k is
+/// the largest cutting force among the samples (time[s], cutting_force[s]) with t_prev < time[s] <= chip_time[k],
+/// where t_prev is the time of the last earlier check that found a chip (-infinity for the first chip): the
+/// peak of the load that built up until the chip split off. It is 0 where no force in the interval is positive.
+/// Chips found at the same check share one interval. chip_time must be non-decreasing, time increasing.
+std::vector<real> forces_before_chips(const std::vector<real>& time, const std::vector<real>& cutting_force,
+                                      const std::vector<real>& chip_time);
 
 template <int D>
 class CuttingTest : public Experiment<D> {

@@ -319,5 +319,70 @@ TEST(Cutting2d, SupportFollowsRenumbering) {
         EXPECT_EQ(cut.support()[std::size_t(i)] == 1, w.particles.constraint[std::size_t(i)] == Constraint::Fixed) << i;
 }
 
+// The force before each chip: the largest cutting force after the previous check that found a chip, up to and
+// including this chip's check; chips of one check share it; 0 where the force is nowhere positive.
+TEST(ChipForces, PeakOfTheIntervalBeforeEachChip) {
+    const std::vector<real> time{1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
+    const std::vector<real> force{0.5, 2.0, 1.5, 7.0, 3.0, -1.0, -2.0, -0.5, 4.0, 6.5};
+    // Chips at t = 4 (two at that check), 6 and 8, then 10.
+    const std::vector<real> before = forces_before_chips(time, force, {4, 4, 6, 8, 10});
+    EXPECT_EQ(before, (std::vector<real>{7.0, 7.0, 3.0, 0.0, 6.5}));
+    EXPECT_TRUE(forces_before_chips(time, force, {}).empty());
+    EXPECT_EQ(forces_before_chips(time, force, {3.0}), (std::vector<real>{2.0}));
+}
+
+// A short real cut (chips of 2 particles, several at one check): the report and summary.json give the force
+// before each chip as the run recorded it, the second chip's and their mean.
+TEST(ChipForces, ShortCutReportsTheSecondChipAndTheMean) {
+    Scenario sc = read_scenario(test::kSmallCut2D, "cut_chips.toml", {"simulation.threads=1", "scenario.min_chip_particles=2"});
+    auto& w = *std::get<std::unique_ptr<World<2>>>(sc.world);
+    auto& cut = dynamic_cast<CuttingTest<2>&>(*std::get<std::unique_ptr<Experiment<2>>>(sc.experiment));
+    RunOptions opt;
+    opt.out_dir = (std::filesystem::path(testing::TempDir()) / "rockdem_cut_chips").string();
+    opt.quiet = true;
+    const nlohmann::json s = run_scenario(sc, opt);
+    ASSERT_EQ(s["status"], "completed");
+    const nlohmann::json& r = s["results"];
+    const auto& chips = cut.chips();
+    ASSERT_GE(chips.size(), 3u);
+    ASSERT_EQ(r["chip_peak_forces"].size(), chips.size());
+    real sum = 0;
+    bool shared = false;
+    for (std::size_t k = 0; k < chips.size(); ++k) {
+        EXPECT_EQ(r["chip_peak_forces"][k].get<double>(), chips[k].cutting_force_peak) << k;
+        EXPECT_EQ(r["chips"][k]["peak_cutting_force_before"].get<double>(), chips[k].cutting_force_peak) << k;
+        if (k > 0 && chips[k].time == chips[k - 1].time) shared = true;
+        sum += chips[k].cutting_force_peak;
+    }
+    EXPECT_TRUE(shared) << "this cut should find several chips at one check";
+    EXPECT_GT(chips[1].cutting_force_peak, 0);
+    EXPECT_EQ(r["second_chip_peak_force"].get<double>(), chips[1].cutting_force_peak);
+    EXPECT_EQ(r["time_of_second_chip"].get<double>(), chips[1].time);
+    EXPECT_DOUBLE_EQ(r["mean_chip_peak_force"].get<double>(), sum / real(chips.size()));
+    const std::string table = cut.result_table(w);
+    EXPECT_NE(table.find(fmt::format("  force before the second chip  {:8.4g} MN/m at t = {:.4g} ms\n",
+                                     chips[1].cutting_force_peak / 1e6, chips[1].time * 1e3)),
+              std::string::npos)
+        << table;
+    EXPECT_NE(table.find(fmt::format("  mean force before a chip      {:8.4g} MN/m\n", sum / real(chips.size()) / 1e6)),
+              std::string::npos)
+        << table;
+    EXPECT_NE(table.find("the paper compared Evans (1) with the force before the second chip"), std::string::npos) << table;
+}
+
+// With fewer than two chips there is no second chip's force: null in summary.json, a dash in the report.
+TEST(ChipForces, NoSecondChipIsNullAndADash) {
+    Scenario sc = read_scenario(test::kSmallCut2D, "cut_one_chip.toml", {"simulation.threads=1", "simulation.steps=100"});
+    auto& w = *std::get<std::unique_ptr<World<2>>>(sc.world);
+    auto& cut = dynamic_cast<CuttingTest<2>&>(*std::get<std::unique_ptr<Experiment<2>>>(sc.experiment));
+    RunOptions opt;
+    opt.out_dir = (std::filesystem::path(testing::TempDir()) / "rockdem_cut_one_chip").string();
+    opt.quiet = true;
+    const nlohmann::json s = run_scenario(sc, opt);
+    ASSERT_LT(cut.chips().size(), 2u);
+    EXPECT_TRUE(s["results"]["second_chip_peak_force"].is_null());
+    EXPECT_NE(cut.result_table(w).find("  force before the second chip  - (fewer than 2 chips)\n"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace rockdem
