@@ -88,6 +88,37 @@ double text_width(cairo_t* cr, const std::string& s, double size, Weight weight 
     return e.x_advance;
 }
 
+/// A line of text as Cairo sets it: its advance and the font's ascent and descent [px].
+struct TextSize {
+    double width = 0, ascent = 0, descent = 0;
+};
+
+TextSize measure_text(cairo_t* cr, const std::string& s, double size, Weight weight = Weight::Normal) {
+    cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
+                           weight == Weight::Bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_font_size(cr, size);
+    cairo_text_extents_t e;
+    cairo_text_extents(cr, s.c_str(), &e);
+    cairo_font_extents_t f;
+    cairo_font_extents(cr, &f);
+    return {std::max(e.x_advance, e.x_bearing + e.width), f.ascent, f.descent};
+}
+
+/// The box of a text set by text() at (x, baseline) with `align`.
+PixelBox text_box(const TextSize& t, double x, double baseline, double align = 0) {
+    const double x0 = x - align * t.width;
+    return {x0, baseline - t.ascent, x0 + t.width, baseline + t.descent};
+}
+
+/// The largest font size up to `size` at which s is at most `room` px wide.
+double fitting_size(cairo_t* cr, const std::string& s, double size, double room, Weight weight) {
+    const double w = measure_text(cr, s, size, weight).width;
+    if (w <= room) return size;
+    double fitted = size * room / w;
+    while (fitted > 1 && measure_text(cr, s, fitted, weight).width > room) fitted *= 0.97;  // hinted advances
+    return fitted;
+}
+
 /// An image surface and its context, written to a PNG at the end.
 class Canvas {
 public:
@@ -300,6 +331,95 @@ double nearness(const Vec<D>& x, int h, int v) {
 
 }  // namespace
 
+SnapshotLayout snapshot_layout(const std::string& title, const std::string& subtitle,
+                               const std::vector<SnapshotLegendItem>& legend, double view_width, double view_height,
+                               int long_side) {
+    SnapshotLayout L;
+    long_side = std::max(long_side, 300);
+    const double pad = L.pad, top_margin = 14, line_gap = 4, title_gap = 24, bottom_band = 64;
+    Canvas measure(1, 1);
+    cairo_t* cr = measure.cr();
+    const TextSize t = measure_text(cr, title, L.title_size, Weight::Bold), sub = measure_text(cr, subtitle, L.subtitle_size);
+    std::vector<double> entry_width;
+    double widest = 0;
+    for (const auto& e : legend) {
+        entry_width.push_back(e.colour_bar ? text_width(cr, "speed  0", 12) + 236 + text_width(cr, e.label, 12)
+                                           : 19 + text_width(cr, e.label, 13));
+        widest = std::max(widest, entry_width.back());
+    }
+    L.bar_length = round_length(0.15 * view_width);
+    L.bar_label = length_label(L.bar_length);
+    const TextSize bar_text = measure_text(cr, L.bar_label, 14);
+    // A title shrinks to fit, down to 12 px (a subtitle to 10 px); a picture too narrow for that is widened.
+    const double narrowest = std::max(measure_text(cr, title, 12, Weight::Bold).width, measure_text(cr, subtitle, 10).width);
+
+    // The title band: the subtitle beside the title when both fit on one line, else on the line below. The
+    // picture's width follows from the view's scale, which follows from the band's height.
+    double top_band = 0, plot_w = 0, plot_h = 0, scale_block = 0;
+    bool two_lines = false;
+    for (int lines = 1; lines <= 2; ++lines) {
+        two_lines = lines == 2;
+        const double title_bottom = top_margin + t.ascent + t.descent;
+        const double band_bottom = two_lines ? title_bottom + line_gap + sub.ascent + sub.descent
+                                             : top_margin + t.ascent + std::max(t.descent, sub.descent);
+        L.rule_y = std::round(band_bottom + 8) + 0.5;
+        top_band = L.rule_y + 10;
+        L.scale = std::min((long_side - 2 * pad) / view_width, (long_side - top_band - bottom_band) / view_height);
+        plot_w = view_width * L.scale, plot_h = view_height * L.scale;
+        scale_block = L.bar_length * L.scale + 10 + bar_text.width;
+        L.width = int(std::ceil(
+            std::max({plot_w + 2 * pad, 0.64 * long_side, widest + 2 * pad, scale_block + 2 * pad, narrowest + 2 * pad})));
+        if (t.width + title_gap + sub.width <= L.width - 2 * pad) break;
+    }
+    const double room = L.width - 2 * pad;
+    L.title_baseline = top_margin + t.ascent;
+    L.title_size = fitting_size(cr, title, L.title_size, room, Weight::Bold);
+    L.title = text_box(measure_text(cr, title, L.title_size, Weight::Bold), pad, L.title_baseline);
+    if (two_lines) {
+        L.subtitle_size = fitting_size(cr, subtitle, L.subtitle_size, room, Weight::Normal);
+        L.subtitle_baseline = top_margin + t.ascent + t.descent + line_gap + sub.ascent;
+        L.subtitle_x = pad;
+    } else {
+        L.subtitle_baseline = L.title_baseline;
+        L.subtitle_x = L.width - pad - sub.width;
+    }
+    L.subtitle = text_box(measure_text(cr, subtitle, L.subtitle_size), L.subtitle_x, L.subtitle_baseline);
+    L.view = {0.5 * (L.width - plot_w), top_band, 0.5 * (L.width + plot_w), top_band + plot_h};
+
+    // The bottom band: the scale bar at the left, the legend at the right; a legend that does not fit beside
+    // the scale bar goes below it, in as many rows as it needs (the picture is at least as wide as its widest entry).
+    L.legend_baseline = top_band + plot_h + 40;
+    L.scale_bar = {pad, L.legend_baseline - 13, pad + scale_block, L.legend_baseline + std::max(3.0, bar_text.descent)};
+    L.legend_rows.assign(1, {});
+    double total = 0;
+    for (double w : entry_width) total += w + L.legend_gap;
+    if (total - L.legend_gap > room - scale_block - 30) {
+        L.legend_rows.emplace_back();
+        double used = 0;
+        for (std::size_t k = 0; k < legend.size(); ++k) {
+            if (!L.legend_rows.back().empty() && used + entry_width[k] > room) L.legend_rows.emplace_back(), used = 0;
+            L.legend_rows.back().push_back(k);
+            used += entry_width[k] + L.legend_gap;
+        }
+    } else {
+        for (std::size_t k = 0; k < legend.size(); ++k) L.legend_rows[0].push_back(k);
+    }
+    const double label_descent = measure_text(cr, "g", 13).descent;
+    L.legend.resize(legend.size());
+    for (std::size_t r = 0; r < L.legend_rows.size(); ++r) {
+        const double y = L.legend_baseline + L.legend_row_height * double(r);
+        double x = L.width - pad;  // right-aligned rows
+        for (std::size_t k : L.legend_rows[r]) x -= entry_width[k] + L.legend_gap;
+        x += L.legend_gap;
+        for (std::size_t k : L.legend_rows[r]) {
+            L.legend[k] = {x, y - 13, x + entry_width[k], y + std::max(1.5, label_descent)};
+            x += entry_width[k] + L.legend_gap;
+        }
+    }
+    L.height = int(std::ceil(plot_h + top_band + bottom_band + L.legend_row_height * double(L.legend_rows.size() - 1)));
+    return L;
+}
+
 template <int D>
 SnapshotFrame write_particle_snapshot(const std::string& path, const World<D>& world, Colouring colouring,
                                       const std::string& title, const SnapshotOptions& options) {
@@ -439,48 +559,16 @@ SnapshotFrame write_particle_snapshot(const std::string& path, const World<D>& w
     if (!world.walls.empty()) legend.push_back({LegendEntry::Kind::Wall, kWall, "wall / tool"});
 
     // ---- the layout: title band, the view, the band with the scale bar and the legend --------------
-    const int long_side = std::max(options.long_side, 300);
-    const double pad = 24, top_band = 62, row_height = 26;
-    double bottom_band = 64;
-    const double scale = std::min((long_side - 2 * pad) / view_w, (long_side - top_band - bottom_band) / view_h);
-    const double plot_w = view_w * scale, plot_h = view_h * scale;
-    frame.width = int(std::ceil(std::max(plot_w + 2 * pad, 0.64 * long_side)));
-    // The scale bar sits at the left of the bottom band, the legend at its right; a legend that does not
-    // fit beside the scale bar goes below it, in as many rows as it needs.
-    const double bar_length = round_length(0.15 * view_w);
-    const std::string bar_label = length_label(bar_length);
-    std::vector<double> entry_width;
-    double scale_block = 0;
-    {
-        Canvas measure(1, 1);
-        scale_block = bar_length * scale + 10 + text_width(measure.cr(), bar_label, 14);
-        for (const auto& e : legend)
-            entry_width.push_back(e.kind == LegendEntry::Kind::ColourBar
-                                      ? text_width(measure.cr(), "speed  0", 12) + 236 + text_width(measure.cr(), e.label, 12)
-                                      : 19 + text_width(measure.cr(), e.label, 13));
-    }
-    std::vector<std::vector<std::size_t>> rows(1);  // legend entries per row, left to right
-    {
-        const double gap = 16;
-        double total = 0;
-        for (double w : entry_width) total += w + gap;
-        if (total - gap > frame.width - 2 * pad - scale_block - 30) {
-            rows.assign(1, {});
-            rows.emplace_back();
-            double used = 0;
-            for (std::size_t k = 0; k < legend.size(); ++k) {
-                if (!rows.back().empty() && used + entry_width[k] > frame.width - 2 * pad) rows.emplace_back(), used = 0;
-                rows.back().push_back(k);
-                used += entry_width[k] + gap;
-            }
-        } else {
-            for (std::size_t k = 0; k < legend.size(); ++k) rows[0].push_back(k);
-        }
-        bottom_band += row_height * double(rows.size() - 1);
-    }
-    frame.height = int(std::ceil(plot_h + top_band + bottom_band));
+    std::string info = fmt::format("t = {:.4g} ms   {} particles   {} broken bond{}", world.time() * 1e3, n,
+                                   world.broken_bonds.size(), world.broken_bonds.size() == 1 ? "" : "s");
+    if (outside > 0) info += fmt::format("   ({} outside the view)", outside);
+    std::vector<SnapshotLegendItem> legend_items;
+    for (const auto& e : legend) legend_items.push_back({e.label, e.kind == LegendEntry::Kind::ColourBar});
+    const SnapshotLayout L = snapshot_layout(title, info, legend_items, view_w, view_h, options.long_side);
+    const double pad = L.pad, top_band = L.view.y0, left = L.view.x0;
+    const double scale = L.scale, plot_w = L.view.x1 - L.view.x0, plot_h = L.view.y1 - L.view.y0;
+    frame.width = L.width, frame.height = L.height;
     frame.scale = scale;
-    const double left = 0.5 * (frame.width - plot_w);
     frame.origin_x = left - scale * h0;
     frame.origin_y = top_band + scale * v1;
     auto px = [&](const Vec<D>& x) { return frame.pixel(x[ha], x[va]); };
@@ -651,21 +739,18 @@ SnapshotFrame write_particle_snapshot(const std::string& path, const World<D>& w
     cairo_restore(cr);
 
     // ---- title band -------------------------------------------------------------------------------------
-    text(cr, pad, 36, title, 21, kInk, 0, Weight::Bold);
-    std::string info = fmt::format("t = {:.4g} ms   {} particles   {} broken bond{}", world.time() * 1e3, n,
-                                   world.broken_bonds.size(), world.broken_bonds.size() == 1 ? "" : "s");
-    if (outside > 0) info += fmt::format("   ({} outside the view)", outside);
-    text(cr, frame.width - pad, 36, info, 13, kMutedInk, 1);
+    text(cr, pad, L.title_baseline, title, L.title_size, kInk, 0, Weight::Bold);
+    text(cr, L.subtitle_x, L.subtitle_baseline, info, L.subtitle_size, kMutedInk);
     cairo_set_line_width(cr, 1.0);
     set_colour(cr, Rgb{0.85, 0.86, 0.88});
-    cairo_move_to(cr, pad, top_band - 10.5);
-    cairo_line_to(cr, frame.width - pad, top_band - 10.5);
+    cairo_move_to(cr, pad, L.rule_y);
+    cairo_line_to(cr, frame.width - pad, L.rule_y);
     cairo_stroke(cr);
 
     // ---- bottom band: scale bar (left), legend (right) --------------------------------------------------
-    const double base_y = top_band + plot_h + 40;
+    const double base_y = L.legend_baseline;
     {
-        const double bar_px = bar_length * scale;
+        const double bar_px = L.bar_length * scale;
         const double x0 = pad;
         set_colour(cr, kInk);
         cairo_rectangle(cr, x0, base_y - 8, bar_px, 6);
@@ -676,15 +761,13 @@ SnapshotFrame write_particle_snapshot(const std::string& path, const World<D>& w
             cairo_line_to(cr, x, base_y + 3);
         }
         cairo_stroke(cr);
-        text(cr, x0 + bar_px + 10, base_y, bar_label, 14, kInk);
+        text(cr, x0 + bar_px + 10, base_y, L.bar_label, 14, kInk);
     }
-    for (std::size_t r = 0; r < rows.size(); ++r) {
-        const double y = base_y + row_height * double(r);
-        double x = frame.width - pad;  // right-aligned rows
-        for (std::size_t k : rows[r]) x -= entry_width[k] + 16;
-        x += 16;
-        for (std::size_t k : rows[r]) {
+    for (std::size_t r = 0; r < L.legend_rows.size(); ++r) {
+        const double y = base_y + L.legend_row_height * double(r);
+        for (std::size_t k : L.legend_rows[r]) {
             const LegendEntry& e = legend[k];
+            const double x = L.legend[k].x0;
             const double sx = x + 7, sy = y - 5;
             switch (e.kind) {
                 case LegendEntry::Kind::Disc:
@@ -725,7 +808,6 @@ SnapshotFrame write_particle_snapshot(const std::string& path, const World<D>& w
                 }
             }
             if (e.kind != LegendEntry::Kind::ColourBar) text(cr, x + 19, y, e.label, 13, kInk);
-            x += entry_width[k] + 16;
         }
     }
     canvas.save(path);
@@ -762,12 +844,52 @@ std::string tick_label(double t, double step) {
 
 }  // namespace
 
+PixelBox CurvePlotLayout::legend_at(int corner) const {
+    const double x = corner % 2 == 0 ? plot.x1 - legend_margin - legend_width : plot.x0 + legend_margin;
+    const double y = corner / 2 == 0 ? plot.y0 + legend_margin : plot.y1 - legend_margin - legend_height;
+    return {x, y, x + legend_width, y + legend_height};
+}
+
+namespace {
+constexpr double kLegendRow = 21, kLegendFont = 13, kLabelFont = 14.5;
+}  // namespace
+
+CurvePlotLayout curve_plot_layout(const std::string& title, const std::string& x_label,
+                                  const std::vector<std::string>& legend_names) {
+    CurvePlotLayout L;
+    const double left = 92, right = 28, top = 58, bottom = 66;
+    L.plot = {left, top, L.width - right, L.height - bottom};
+    Canvas measure(1, 1);
+    cairo_t* cr = measure.cr();
+    // The powers of ten, "x10^-3" at the top left of the plot (y) and below its bottom right end (x): the title
+    // and the x label, centred on the plot, keep clear of them.
+    const double base = text_width(cr, "\u00d710", 12.5), power = text_width(cr, "-12", 9.5);
+    const double exponent_width = base + power + 1;
+    const TextSize b = measure_text(cr, "\u00d710", 12.5), p = measure_text(cr, "-12", 9.5);
+    L.y_exponent = {left, top - 9 - 6 - p.ascent, left + exponent_width, top - 9 + b.descent};
+    const double centre = 0.5 * (L.plot.x0 + L.plot.x1), room = (L.plot.x1 - L.plot.x0) - 2 * (exponent_width + 8);
+    L.title_size = fitting_size(cr, title, 19, room, Weight::Bold);
+    L.title = text_box(measure_text(cr, title, L.title_size, Weight::Bold), centre, 34, 0.5);
+    L.x_label_size = fitting_size(cr, x_label, kLabelFont, room, Weight::Normal);
+    L.x_label = text_box(measure_text(cr, x_label, L.x_label_size), centre, L.height - 18, 0.5);
+    double widest = 0;
+    for (const auto& name : legend_names) widest = std::max(widest, text_width(cr, name, kLegendFont));
+    if (!legend_names.empty()) L.legend_width = widest + 54, L.legend_height = kLegendRow * double(legend_names.size()) + 12;
+    return L;
+}
+
 void write_curve_plot(const std::string& path, const std::vector<CurveSeries>& series, const std::string& x_label,
                       const std::string& y_label, const std::string& title,
                       const std::vector<ReferenceLine>& reference_lines) {
-    const int width = 900, height = 600;
-    const double left = 92, right = 28, top = 58, bottom = 66;
-    const double pw = width - left - right, ph = height - top - bottom;
+    std::vector<std::string> legend_names;
+    for (const auto& s : series)
+        if (!s.name.empty()) legend_names.push_back(s.name);
+    for (const auto& r : reference_lines)
+        if (!r.name.empty()) legend_names.push_back(r.name);
+    const CurvePlotLayout L = curve_plot_layout(title, x_label, legend_names);
+    const int width = L.width, height = L.height;
+    const double left = L.plot.x0, top = L.plot.y0;
+    const double pw = L.plot.x1 - L.plot.x0, ph = L.plot.y1 - L.plot.y0;
 
     // ---- ranges -----------------------------------------------------------------------------------------
     double x0 = std::numeric_limits<double>::max(), x1 = std::numeric_limits<double>::lowest();
@@ -817,12 +939,10 @@ void write_curve_plot(const std::string& path, const std::vector<CurveSeries>& s
         if (!series[std::size_t(k)].name.empty()) entries.push_back({series[std::size_t(k)].name, series_colour(k), false});
     for (std::size_t r = 0; r < reference_lines.size(); ++r)
         if (!reference_lines[r].name.empty()) entries.push_back({reference_lines[r].name, series_colour(ns + int(r)), true});
-    const double row = 21, font = 13, margin = 12;
-    double bw = 0, bh = 0, bx = 0, by = 0;
+    const double row = kLegendRow, font = kLegendFont;
+    const double bw = L.legend_width, bh = L.legend_height;
+    double bx = 0, by = 0;
     if (!entries.empty()) {
-        double tw = 0;
-        for (const auto& e : entries) tw = std::max(tw, text_width(cr, e.name, font));
-        bw = tw + 54, bh = row * double(entries.size()) + 12;
         // Samples every few pixels along the curves and the reference lines inside a box.
         auto hidden_in = [&](double x_lo, double y_lo) {
             long hidden = 0;
@@ -840,18 +960,18 @@ void write_curve_plot(const std::string& path, const std::vector<CurveSeries>& s
             return hidden;
         };
         auto best_corner = [&](long& fewest) {
-            const double cx[2] = {left + pw - margin - bw, left + margin}, cy[2] = {top + margin, top + ph - margin - bh};
             fewest = std::numeric_limits<long>::max();
             for (int corner = 0; corner < 4; ++corner) {
-                const long h = hidden_in(cx[corner % 2], cy[corner / 2]);
-                if (h < fewest) fewest = h, bx = cx[corner % 2], by = cy[corner / 2];
+                const PixelBox box = L.legend_at(corner);
+                const long h = hidden_in(box.x0, box.y0);
+                if (h < fewest) fewest = h, bx = box.x0, by = box.y0;
             }
         };
         long fewest = 0;
         best_corner(fewest);
         if (fewest > 0) {
             // The data's top moves down by the legend's height: y1' with (y1' - y1) / (y1' - y0) = f.
-            const double f = std::min((bh + 2 * margin) / ph, 0.5);
+            const double f = std::min((bh + 2 * L.legend_margin) / ph, 0.5);
             y1 = (y1 - f * y0) / (1 - f);
             snap(y0, y1, 7);
             best_corner(fewest);
@@ -914,13 +1034,13 @@ void write_curve_plot(const std::string& path, const std::vector<CurveSeries>& s
     }
     if (xe != 0) draw_exponent(left + pw, top + ph + 40, xe, 1);
     if (ye != 0) draw_exponent(left, top - 9, ye, 0);
-    text(cr, left + 0.5 * pw, height - 18, x_label, 14.5, kInk, 0.5);
+    text(cr, left + 0.5 * pw, height - 18, x_label, L.x_label_size, kInk, 0.5);
     cairo_save(cr);
     cairo_translate(cr, std::max(18.0, left - 9 - widest - 16), top + 0.5 * ph);
     cairo_rotate(cr, -std::numbers::pi / 2);
     text(cr, 0, 0, y_label, 14.5, kInk, 0.5);
     cairo_restore(cr);
-    text(cr, left + 0.5 * pw, 34, title, 19, kInk, 0.5, Weight::Bold);
+    text(cr, left + 0.5 * pw, 34, title, L.title_size, kInk, 0.5, Weight::Bold);
 
     // ---- the curves and the reference lines, clipped to the plot area ---------------------------------
     cairo_save(cr);

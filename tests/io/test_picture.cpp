@@ -248,3 +248,106 @@ TEST(Picture, NiceTicksAreRound) {
     EXPECT_EQ(nice_ticks(3, 3), (std::vector<double>{3}));
     EXPECT_FALSE(std::signbit(nice_ticks(-0.13, 0.87)[0]));  // 0, not -0
 }
+
+namespace {
+
+std::string describe(const PixelBox& b) { return "[" + std::to_string(b.x0) + ", " + std::to_string(b.x1) + "] x [" +
+                                                  std::to_string(b.y0) + ", " + std::to_string(b.y1) + "]"; }
+
+/// No two of the named boxes overlap, and every one lies in the picture.
+void expect_apart(const std::vector<std::pair<std::string, PixelBox>>& boxes, int width, int height, const std::string& where) {
+    const PixelBox picture{0, 0, double(width), double(height)};
+    for (std::size_t a = 0; a < boxes.size(); ++a) {
+        EXPECT_TRUE(picture.contains(boxes[a].second)) << where << ": " << boxes[a].first << " " << describe(boxes[a].second)
+                                                       << " leaves the " << width << " x " << height << " picture";
+        for (std::size_t b = a + 1; b < boxes.size(); ++b)
+            EXPECT_FALSE(boxes[a].second.overlaps(boxes[b].second))
+                << where << ": " << boxes[a].first << " " << describe(boxes[a].second) << " overlaps " << boxes[b].first << " "
+                << describe(boxes[b].second);
+    }
+}
+
+}  // namespace
+
+// The snapshots' titles (those the lab tests, the cut and the run's snapshots write), their longest subtitles
+// and each colouring's legend, at the sizes the code makes (any view shape; long sides 300 px to 2000 px):
+// title, subtitle, view, scale bar and legend entries do not overlap and stay inside the picture.
+TEST(PictureLayout, SnapshotTitleSubtitleViewAndLegendApart) {
+    const std::vector<std::string> titles{
+        "compression test: failure mode (particles with broken bonds in colour)",
+        "brazilian test: failure mode (particles with broken bonds in colour)",
+        "rock cutting: failure mode (fragments in colour)",
+        "rock cutting, side view: broken bonds",
+        "section y 3.33-6.67 mm: broken bonds",
+        "paper-cutting: t = 11.93 ms",
+        "Block, 2D"};
+    const std::vector<std::string> subtitles{"t = 0 ms   4 particles   0 broken bonds",
+                                             "t = 11.93 ms   2100 particles   552 broken bonds   (12 outside the view)",
+                                             "t = 1234.567 ms   1000000 particles   3000000 broken bonds   (123456 outside the view)"};
+    const std::vector<std::vector<SnapshotLegendItem>> legends{
+        {{"all bonds intact"}, {"held"}, {"some bonds broken"}, {"all bonds broken"}, {"broken bond"}, {"wall / tool"}},
+        {{"largest fragment (1937)"}, {"21 other fragments"}, {"68 single particles"}, {"broken bond"}, {"wall / tool"}},
+        {{"\u2265 12.3 m/s", true}, {"broken bond"}, {"wall / tool"}},
+        {}};
+    const std::vector<std::array<double, 2>> views{{0.109, 0.109}, {0.16, 0.16}, {0.4, 0.1}, {0.02, 0.2}, {1.0, 1e-3}, {1e-3, 1.0}};
+    int checked = 0;
+    for (int long_side : {300, 640, 1000, 2000})
+        for (const auto& view : views)
+            for (const auto& title : titles)
+                for (const auto& subtitle : subtitles)
+                    for (const auto& legend : legends) {
+                        const SnapshotLayout L = snapshot_layout(title, subtitle, legend, view[0], view[1], long_side);
+                        std::vector<std::pair<std::string, PixelBox>> boxes{
+                            {"title", L.title}, {"subtitle", L.subtitle}, {"view", L.view}, {"scale bar", L.scale_bar}};
+                        ASSERT_EQ(L.legend.size(), legend.size());
+                        for (std::size_t k = 0; k < legend.size(); ++k) boxes.emplace_back("legend " + legend[k].label, L.legend[k]);
+                        const std::string where = "'" + title + "' / '" + subtitle + "', " + std::to_string(long_side) + " px, view " +
+                                                  std::to_string(view[0]) + " x " + std::to_string(view[1]) + " m";
+                        expect_apart(boxes, L.width, L.height, where);
+                        EXPECT_LT(L.title.y1, L.rule_y) << where;
+                        EXPECT_LT(L.subtitle.y1, L.rule_y) << where;
+                        EXPECT_LT(L.rule_y, L.view.y0) << where;
+                        EXPECT_GE(L.title_size, 11.5) << where;  // shrunk to fit, but readable
+                        EXPECT_GE(L.subtitle_size, 9.5) << where;
+                        ++checked;
+                    }
+    EXPECT_EQ(checked, 4 * 6 * 7 * 3 * 4);
+    // The cut's failure mode (the picture of issue 21): the title and its subtitle no longer share a line.
+    const SnapshotLayout cut = snapshot_layout(titles[2], subtitles[1], legends[1], 0.109 * 1.6, 0.109 * 1.6, 1000);
+    EXPECT_GT(cut.subtitle_baseline, cut.title_baseline);
+    // A short subtitle still goes beside the title, right-aligned.
+    const SnapshotLayout block = snapshot_layout("Block, 2D", subtitles[0], legends[0], 0.16, 0.16, 1000);
+    EXPECT_EQ(block.subtitle_baseline, block.title_baseline);
+    EXPECT_NEAR(block.subtitle.x1, block.width - block.pad, 1e-9);
+}
+
+// The curve plots (stress-strain, force history, sweep): title, x label, the y axis's power of ten and the plot
+// area do not overlap, and the legend fits inside the plot area in every corner, clear of the title.
+TEST(PictureLayout, CurvePlotTitleLabelsAndLegendApart) {
+    const std::vector<std::string> titles{"rock cutting: force on the tool", "compression test: stress-strain curve",
+                                          "Cutting force against scenario.rake_angle_deg",
+                                          "Cutting force against interactions[0].bond_tensile_strength, a title far too long for "
+                                          "the width of the plot"};
+    const std::vector<std::string> x_labels{"time [ms]", "axial strain [-]", "scenario.depth [mm]",
+                                            "an x label that is much too long to be set in the width of the plot at its font size"};
+    const std::vector<std::vector<std::string>> legends{
+        {},
+        {"simulated", "E = 13.8 GPa (E_t50)"},
+        {"cutting force", "normal force", "Evans (1): 0.762 MN/m", "Nishimatsu (2), phi from formula: 1.07 MN/m",
+         "Nishimatsu (2), phi = 16 deg: 0.691 MN/m"}};
+    for (const auto& title : titles)
+        for (const auto& x_label : x_labels)
+            for (const auto& legend : legends) {
+                const CurvePlotLayout L = curve_plot_layout(title, x_label, legend);
+                const std::string where = "'" + title + "' / '" + x_label + "'";
+                expect_apart({{"title", L.title}, {"x label", L.x_label}, {"y exponent", L.y_exponent}, {"plot", L.plot}},
+                             L.width, L.height, where);
+                if (legend.empty()) continue;
+                for (int corner = 0; corner < 4; ++corner) {
+                    const PixelBox box = L.legend_at(corner);
+                    EXPECT_TRUE(L.plot.contains(box)) << where << ", corner " << corner << ": " << describe(box);
+                    EXPECT_FALSE(box.overlaps(L.title)) << where;
+                    EXPECT_FALSE(box.overlaps(L.y_exponent)) << where;
+                }
+            }
+}
