@@ -81,7 +81,7 @@ Index World<D>::add_particle(const ParticleSpec<D>& spec) {
     auto& p = particles;
     p.position.push_back(spec.position);
     p.initial_position.push_back(spec.position);
-    p.velocity.push_back(spec.constraint == Constraint::Fixed ? Vec<D>{} : spec.velocity);
+    p.velocity.push_back(spec.constraint == Constraint::Fixed || spec.constraint == Constraint::Pinned ? Vec<D>{} : spec.velocity);
     p.angular_velocity.push_back(spec.constraint == Constraint::Fixed ? zero<D>() : spec.angular_velocity);
     if constexpr (D == 2)
         p.orientation.push_back(0.0);
@@ -327,9 +327,10 @@ real World<D>::critical_time_step() const {
     for (std::size_t k = 0; k < contacts.size(); ++k) ++z[contacts.i[k]], ++z[contacts.j[k]];
     for (std::size_t k = 0; k < wall_contacts.size(); ++k) ++z[wall_contacts.i[k]];
     for (Index p = 0; p < n; ++p) {
-        if (particles.constraint[p] != Constraint::Free) continue;  // kinematic: infinite mass
+        const Constraint c = particles.constraint[p];
+        if (c == Constraint::Fixed || c == Constraint::PrescribedVelocity) continue;  // kinematic: infinite mass
         const real zp = std::max(1, z[p]);
-        side[p].contacts_per_mass = zp / particles.mass[p];
+        if (c == Constraint::Free) side[p].contacts_per_mass = zp / particles.mass[p];  // pinned: no translation
         if (!particles.rotation_locked[p])
             side[p].contacts_per_inertia = zp * particles.radius[p] * particles.radius[p] / particles.inertia[p];
     }

@@ -128,7 +128,7 @@ struct CheckpointAccess {
             in.fail("the renumbering count or step is out of range");
         w.new_index_of_old_.clear();
         for (Index k = 0; k < n; ++k)
-            if (p.material[k] < 0 || p.material[k] >= Index(w.materials.size()) || std::uint8_t(p.constraint[k]) > 2 ||
+            if (p.material[k] < 0 || p.material[k] >= Index(w.materials.size()) || std::uint8_t(p.constraint[k]) > std::uint8_t(Constraint::Pinned) ||
                 p.rotation_locked[k] > 1)
                 in.fail(fmt::format("particle {} has an unknown material or constraint", k));
         w.contacts = read_list<D>(in, "particle contacts", n, n, pair_limit);

@@ -106,7 +106,7 @@ void write_specimen_csv(const std::string& path, const World<D>& world) {
         std::string row;
         for (int k = 0; k < D; ++k) row += fmt::format("{:.17g},", p.initial_position[i][k]);
         row += fmt::format("{:.17g},{},{}\n", p.radius[i], world.materials[std::size_t(p.material[i])].name,
-                           p.constraint[i] == Constraint::Fixed ? 1 : 0);
+                           p.constraint[i] == Constraint::Fixed ? 1 : p.constraint[i] == Constraint::Pinned ? 2 : 0);
         out << row;
     }
 }

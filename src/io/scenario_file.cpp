@@ -549,8 +549,11 @@ std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
         spec.angular_velocity = pr.spin<D>("angular_velocity");
         spec.radius = pr.number("radius", positive("m"));
         spec.material = material_by_name(pr, "material");
-        const std::string c = pr.choice("constraint", {"free", "fixed", "velocity"}, "free");
-        spec.constraint = c == "free" ? Constraint::Free : c == "fixed" ? Constraint::Fixed : Constraint::PrescribedVelocity;
+        const std::string c = pr.choice("constraint", {"free", "fixed", "velocity", "pinned"}, "free");
+        spec.constraint = c == "free"    ? Constraint::Free
+                          : c == "fixed" ? Constraint::Fixed
+                          : c == "pinned" ? Constraint::Pinned
+                                          : Constraint::PrescribedVelocity;
         spec.rotation_locked = pr.boolean("rotation_locked", false);
         pr.finish();
         w.add_particle(spec);
@@ -770,7 +773,8 @@ bool read_specimen(TableReader& root, World<D>& w, Scenario& sc,
             if (!(radius > 0)) throw InputError(path, "radius", fmt::format("row {}: radius {:g} m must be > 0", row, radius), int(row));
             positions.push_back(x);
             radii.push_back(radius);
-            fixed.push_back(cf >= 0 && value(cf) != 0 ? 1 : 0);
+            const real held = cf >= 0 ? value(cf) : 0.0;
+            fixed.push_back(held == 2 ? 2 : held != 0 ? 1 : 0);  // 2: pinned, other non-zero: fixed
             Index m = material;
             if (cm >= 0 && cm < int(cells.size())) {
                 std::string name = cells[std::size_t(cm)];
@@ -843,7 +847,7 @@ bool read_specimen(TableReader& root, World<D>& w, Scenario& sc,
         ps.position = positions[k];
         ps.radius = radii[k];
         ps.material = materials_of[k];
-        ps.constraint = fixed[k] ? Constraint::Fixed : Constraint::Free;
+        ps.constraint = fixed[k] == 2 ? Constraint::Pinned : fixed[k] ? Constraint::Fixed : Constraint::Free;
         w.add_particle(ps);
     }
     real r_min = radii[0];

@@ -14,8 +14,9 @@
 
 namespace rockdem {
 
-/// How a particle moves: by Eq. (3), not at all, or at a prescribed velocity.
-enum class Constraint : std::uint8_t { Free = 0, Fixed = 1, PrescribedVelocity = 2 };
+/// How a particle moves: by Eq. (3), not at all, at a prescribed velocity, or pinned: its centre fixed and its
+/// rotation by Eqs. (7)-(8) (a hinge).
+enum class Constraint : std::uint8_t { Free = 0, Fixed = 1, PrescribedVelocity = 2, Pinned = 3 };
 
 /// Orientation: the total rotation angle in 2D [rad]; a unit quaternion (w, x, y, z) in 3D.
 template <int D>

@@ -25,6 +25,18 @@ real mean_displacement(const ParticleStore<D>& p, const std::vector<Index>& grou
 }  // namespace
 
 template <int D>
+real gauge_section_area(const ParticleStore<D>& p, int axis, real level, real thickness) {
+    real area = 0;
+    for (Index i = 0; i < p.size(); ++i) {
+        const real h = p.position[i][axis] - level, r = p.radius[i];
+        if (std::abs(h) >= r) continue;
+        const real half_chord2 = r * r - h * h;
+        area += D == 2 ? 2 * std::sqrt(half_chord2) * thickness : std::numbers::pi * half_chord2;
+    }
+    return area;
+}
+
+template <int D>
 std::string LabTest<D>::type() const {
     switch (spec_.kind) {
         case LabTestKind::UnconfinedCompression: return "compression";
@@ -73,6 +85,12 @@ void LabTest<D>::setup(World<D>& world) {
         for (Index i : bottom_grip_) p.prescribed_velocity[i] = Vec<D>{};
         for (Index i : top_grip_) p.prescribed_velocity[i] = Vec<D>{};
         length0_ -= 2 * grip;  // gauge length: the free part between the grips
+        // The load goes through the gauge section, the particles' section by the mid plane between the grips;
+        // the bounding box is wider by the lattice's ragged edges (a given 3D cross_section is used as given).
+        if (D == 2 || !(spec_.cross_section > 0)) {
+            area_ = gauge_section_area(p, axis_, 0.5 * (b.lo[axis_] + b.hi[axis_]), world.settings.thickness);
+            if (!(area_ > 0)) throw InputError("", "specimen", "the tension specimen's mid-height section crosses no particle");
+        }
         auto outside = [&](Index i) { return p.constraint[i] != Constraint::Free; };
         std::erase_if(left_side_, outside);
         std::erase_if(right_side_, outside);
@@ -196,6 +214,12 @@ nlohmann::json LabTest<D>::results(const World<D>& world) const {
     j["ramp_time"] = ramp_;
     j["gauge_length"] = length0_;
     j["width"] = width0_;
+    if (spec_.kind == LabTestKind::DirectTension) {
+        j["gauge_section"] = area_;
+        j["gauge_section_note"] =
+            "stress = grip force / gauge_section [m^2]: the particles' section by the mid plane between the grips (2D: their "
+            "chords times the thickness; 3D: scenario.cross_section where given)";
+    }
     j["reached_stop_rule"] = finished_;
     if (spec_.kind != LabTestKind::Brazilian) {
         j["youngs_modulus"] = r.youngs_modulus;
@@ -294,5 +318,7 @@ void LabTest<D>::write_files(const World<D>& world, const std::string& dir) cons
 
 template class LabTest<2>;
 template class LabTest<3>;
+template real gauge_section_area<2>(const ParticleStore<2>&, int, real, real);
+template real gauge_section_area<3>(const ParticleStore<3>&, int, real, real);
 
 }  // namespace rockdem

@@ -1,7 +1,9 @@
 // The laboratory tests of section 6: unconfined compression between rigid platens, direct tension with the
 // end layers held by grips, and the Brazilian test of a disc between platens. Each measures the platen (grip)
 // force and displacement every step and reads E, nu and the strength from the curve.
-// 2D: stresses are forces per metre of thickness divided by the specimen width (F / (W t), t = thickness).
+// 2D: stresses are forces per metre of thickness divided by the specimen width (F / (W t), t = thickness). The
+// direct tension test divides by its gauge section instead: the particles' section by the mid plane between
+// the grips (gauge_section_area), the width that carries the load.
 #pragma once
 
 #include <vector>
@@ -24,8 +26,15 @@ struct LabTestSpec {
     real platen_stiffness = 0.0;   ///< k_n = k_t of platen-rock contacts; 0: the rock-rock k_n
     real grip_thickness = 0.0;     ///< tension: thickness of each gripped end layer [m]; 0: 2 r_max
     real side_band = 0.0;          ///< particles within this distance of a free side give the lateral strain; 0: r_max
-    real cross_section = 0.0;      ///< loaded area (3D) [m^2]; 0: from the specimen's bounding box
+    real cross_section = 0.0;      ///< loaded area (3D) [m^2]; 0: the bounding box (tension: the gauge section)
 };
+
+/// The area of the particles' section by the plane x_axis = level [m^2]: each particle that the plane cuts at a
+/// distance h < r from its centre adds its chord 2 sqrt(r^2 - h^2) times `thickness` (2D, a disc of that
+/// thickness) or the disc pi (r^2 - h^2) (3D). On a hexagonal lattice of touching discs whose row of centres
+/// lies in the plane it is the row's length, N 2r, times the thickness: the width the lattice's columns carry.
+template <int D>
+real gauge_section_area(const ParticleStore<D>& particles, int axis, real level, real thickness);
 
 template <int D>
 class LabTest : public Experiment<D> {
@@ -58,7 +67,7 @@ private:
     std::vector<Index> bottom_grip_, top_grip_, left_side_, right_side_;
     real length0_ = 0;   ///< initial gauge length along the axis [m]
     real width0_ = 0;    ///< initial width across the axis [m]
-    real area_ = 0;      ///< loaded area [m^2] (2D: width x thickness)
+    real area_ = 0;      ///< loaded area [m^2] (2D: width x thickness; tension: the gauge section)
     real diameter_ = 0;  ///< Brazilian disc diameter [m]
     real ramp_ = 0;
     long bonds_initial_ = 0;

@@ -150,3 +150,72 @@ TEST(Integrator, OrientationFollowsAConstantSpin) {
         }
     }
 }
+
+namespace {
+
+/// A pinned particle (constraint "pinned": the centre fixed, the rotation free) on a floor that slides along +x
+/// with friction: each step its centre stays exactly where it was, its velocity is 0, and its spin grows by
+/// the moment M of the floor's force about its centre over its moment of inertia, w^(n+1/2) = w^(n-1/2) + (M/I) dt.
+template <int D>
+void expect_pinned_particle_spins() {
+    SmallWorldParams prm;
+    prm.friction_coefficient = 0.5;
+    World<D> w = small_world<D>(prm);
+    const real r = 1e-3, overlap = 2e-6;
+    Vec<D> centre{};
+    centre[0] = 0.25e-3, centre[D - 1] = 0.5e-3;  // not at the origin: a displacement would show in every bit
+    Vec<D> given_velocity{};
+    given_velocity[0] = 1.0;  // refused for a pinned particle: its centre does not move
+    add_ball<D>(w, centre, r, given_velocity, Constraint::Pinned);
+    Vec<D> floor_point = centre, up{}, slide{};
+    floor_point[D - 1] -= r - overlap, up[D - 1] = 1, slide[0] = 0.05;
+    const Index floor = w.add_plane("floor", floor_point, up, 0);
+    w.walls[floor].velocity = slide;
+    w.prepare();  // the automatic step: from the particle's rotation alone
+    const real dt = w.time_step(), inertia = w.particles.inertia[0];
+    ASSERT_GT(dt, 0);
+    Spin<D> spin = w.particles.angular_velocity[0];
+    real largest_moment = 0, first_spin_about_z_or_minus_y = 0;
+    for (int n = 0; n < 400; ++n) {
+        w.step();
+        const Spin<D> moment = w.particles.torque[0];
+        const Spin<D> expected = spin + (moment * (1.0 / inertia)) * dt;  // Eqs. (7)-(8), no damping
+        spin = w.particles.angular_velocity[0];
+        ASSERT_EQ(spin, expected) << "step " << n;
+        ASSERT_EQ(w.particles.position[0], centre) << "step " << n;
+        ASSERT_EQ(w.particles.velocity[0], Vec<D>{}) << "step " << n;
+        if (n == 0) {
+            if constexpr (D == 2)
+                first_spin_about_z_or_minus_y = spin;
+            else
+                first_spin_about_z_or_minus_y = -spin[1];
+        }
+        // The moment is that of the floor's tangential force F_x about the centre, at a lever between r - overlap
+        // and r (the contact point lies in the overlap).
+        const real fx = w.particles.force[0][0];
+        real m = 0;
+        if constexpr (D == 2) {
+            m = moment;
+        } else {
+            m = -moment[1];
+            EXPECT_EQ(moment[0], 0.0);
+            EXPECT_EQ(moment[2], 0.0);
+        }
+        if (fx != 0) {
+            EXPECT_GE(m / fx, (r - overlap) * (1 - 1e-12)) << "step " << n;  // the lever
+            EXPECT_LE(m / fx, r * (1 + 1e-12)) << "step " << n;
+        }
+        largest_moment = std::max(largest_moment, std::abs(m));
+    }
+    EXPECT_GT(largest_moment, 0);
+    // On the first step the floor drags the bottom of the particle along +x: it starts to turn counter-clockwise
+    // seen from +z (2D), about -y (3D); then the tangential spring and the particle's inertia oscillate.
+    EXPECT_GT(first_spin_about_z_or_minus_y, 0);
+}
+
+}  // namespace
+
+TEST(Integrator, PinnedParticleSpinsWithMOverIAndStaysExactlyInPlace) {
+    expect_pinned_particle_spins<2>();
+    expect_pinned_particle_spins<3>();
+}

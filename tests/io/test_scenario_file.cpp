@@ -175,6 +175,41 @@ TEST(ScenarioFile, ValidMinimal3DLoadsWithItsValues) {
     EXPECT_NEAR(w.time_step(), 0.8 * w.critical_time_step(), 1e-20);
 }
 
+// constraint = "pinned": the centre held (a given velocity dropped), the spin kept; a specimen CSV's fixed = 2.
+TEST(ScenarioFile, PinnedParticleHoldsItsCentreAndKeepsItsSpin) {
+    const std::string text = edit(edit(kValid3D, "constraint = \"fixed\"", "constraint = \"pinned\""),
+                                  "position = [0.0021, 0.0, 0.0]",
+                                  "position = [0.0021, 0.0, 0.0]\nvelocity = [1.0, 0.0, 0.0]\nangular_velocity = [0.0, 5.0, 0.0]");
+    Scenario sc = read_scenario(text, "pinned.toml");
+    const World<3>& w = *std::get<std::unique_ptr<World<3>>>(sc.world);
+    EXPECT_EQ(w.particles.constraint[1], Constraint::Pinned);
+    EXPECT_EQ(w.particles.velocity[1], (Vec3{{0, 0, 0}}));
+    EXPECT_EQ(w.particles.angular_velocity[1], (Vec3{{0, 5.0, 0}}));
+    const auto dir = std::filesystem::path(testing::TempDir()) / "rockdem_pinned_csv";
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir / "discs.csv") << "x,y,radius,fixed\n0,0,0.001,0\n0.002,0,0.001,1\n0.004,0,0.001,2\n";
+    const std::string csv_scenario = R"([simulation]
+dimension = 2
+steps = 1
+[specimen]
+material = "rock"
+file = "discs.csv"
+[[materials]]
+name = "rock"
+density = 2650.0
+[[interactions]]
+materials = ["rock", "rock"]
+normal_stiffness = 1e6
+)";
+    std::ofstream((dir / "pinned_csv.toml").string()) << csv_scenario;
+    Scenario from_csv = load_scenario_file((dir / "pinned_csv.toml").string());
+    const World<2>& w2 = *std::get<std::unique_ptr<World<2>>>(from_csv.world);
+    ASSERT_EQ(w2.particles.size(), 3);
+    EXPECT_EQ(w2.particles.constraint[w2.index_of_id()[0]], Constraint::Free);
+    EXPECT_EQ(w2.particles.constraint[w2.index_of_id()[1]], Constraint::Fixed);
+    EXPECT_EQ(w2.particles.constraint[w2.index_of_id()[2]], Constraint::Pinned);
+}
+
 TEST(ScenarioFile, BondingPairsAndGapTolerance) {
     const std::string bonded = kValid2D + "\n[bonding]\npairs = [[0, 1]]\n";
     Scenario sc = read_scenario(bonded, "bonded.toml");

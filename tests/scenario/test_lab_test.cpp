@@ -5,6 +5,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <cmath>
+#include <numbers>
 #include <numeric>
 #include <sstream>
 #include <string>
@@ -16,7 +18,9 @@
 
 #include "io/scenario_file.hpp"
 #include "scenario/builtin.hpp"
+#include "scenario/lab_test.hpp"
 #include "scenario/run.hpp"
+#include "support/world_builder.hpp"
 
 namespace rockdem {
 namespace {
@@ -98,6 +102,49 @@ TEST(LabTest, CompressionModulusBelowVoigtBoundWithPeakAndStopRule) {
     const real nu = r["poisson_ratio"].get<real>();
     EXPECT_GT(nu, -0.5);
     EXPECT_LT(nu, 1.0);
+}
+
+// The direct tension stress is the grip force over the gauge section. A hexagonal lattice of 40 touching discs
+// (5 rows of 8, every other row shifted by r; the bounding box 17 r wide): the mid plane between the grips runs
+// through the centres of the middle row, whose 8 discs carry the load over 16 r. A known load on the grips
+// (each grip disc pulled by f) gives exactly 8 f / (16 r t), where the bounding box gave 8 f / (17 r t).
+TEST(LabTest, DirectTensionStressIsTheGripForceOverTheGaugeSection) {
+    test::SmallWorldParams prm;
+    prm.bond_tensile_strength = 1e6;
+    prm.bond_shear_strength = 1e6;
+    World<2> w = test::small_world<2>(prm);
+    w.settings.thickness = 0.5;
+    const real r = 1e-3, row_pitch = std::sqrt(3.0) * r, f = 1234.5;
+    const int per_row = 8, rows = 5;
+    for (int k = 0; k < rows; ++k)
+        for (int i = 0; i < per_row; ++i) test::add_ball<2>(w, test::v2((2 * i + k % 2) * r, k * row_pitch), r);
+    w.bond_touching_pairs(1e-9);
+    LabTestSpec spec;
+    spec.kind = LabTestKind::DirectTension;
+    LabTest<2> tension(spec);
+    tension.setup(w);  // grips: 2 r_max thick, the bottom and the top row
+    long top = 0, bottom = 0;
+    for (Index i = 0; i < w.particles.size(); ++i) {
+        if (w.particles.constraint[i] != Constraint::PrescribedVelocity) continue;
+        const bool upper = w.particles.position[i][1] > 0;
+        w.particles.force[i] = test::v2(0, upper ? -f : f);  // the specimen pulls each grip back
+        ++(upper ? top : bottom);
+    }
+    ASSERT_EQ(top, per_row);
+    ASSERT_EQ(bottom, per_row);
+    tension.after_step(w);
+    const real thickness = w.settings.thickness;
+    EXPECT_DOUBLE_EQ(tension.history_values()[2], per_row * f / (2 * per_row * r * thickness));
+    const nlohmann::json j = tension.results(w);
+    EXPECT_DOUBLE_EQ(j["gauge_section"].get<double>(), 2 * per_row * r * thickness);
+    EXPECT_DOUBLE_EQ(j["width"].get<double>(), (2 * per_row + 1) * r);  // the bounding box, for the lateral strain
+    // Off the row of centres the section is the chords: at h = r/2 from row 2, 8 chords of sqrt(3) r.
+    EXPECT_DOUBLE_EQ(gauge_section_area<2>(w.particles, 1, 2 * row_pitch + 0.5 * r, 1.0), 8 * std::sqrt(3.0) * r);
+    // 3D: a sphere cut at h from its centre adds the disc pi (r^2 - h^2).
+    ParticleStore<3> spheres;
+    spheres.position = {test::v3(0, 0, 0), test::v3(0.01, 0, 0.6e-3), test::v3(0.02, 0, 2e-3)};
+    spheres.radius = {1e-3, 1e-3, 1e-3};
+    EXPECT_DOUBLE_EQ(gauge_section_area<3>(spheres, 2, 0.0, 1.0), std::numbers::pi * (1e-6 + (1e-6 - 0.36e-6)));
 }
 
 TEST(LabTest, DirectTensionGivesPositiveStrength) {
