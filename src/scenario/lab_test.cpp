@@ -26,13 +26,18 @@ real mean_displacement(const ParticleStore<D>& p, const std::vector<Index>& grou
 
 template <int D>
 real gauge_section_area(const ParticleStore<D>& p, int axis, real level, real thickness) {
-    real area = 0;
+    Vec<D> lo, hi;  // the section's extent across the axis
+    for (int k = 0; k < D; ++k) lo[k] = std::numeric_limits<real>::max(), hi[k] = -lo[k];
     for (Index i = 0; i < p.size(); ++i) {
         const real h = p.position[i][axis] - level, r = p.radius[i];
         if (std::abs(h) >= r) continue;
-        const real half_chord2 = r * r - h * h;
-        area += D == 2 ? 2 * std::sqrt(half_chord2) * thickness : std::numbers::pi * half_chord2;
+        const real half_chord = std::sqrt(r * r - h * h);  // the radius of the particle's section
+        for (int k = 0; k < D; ++k)
+            if (k != axis) lo[k] = std::min(lo[k], p.position[i][k] - half_chord), hi[k] = std::max(hi[k], p.position[i][k] + half_chord);
     }
+    real area = D == 2 ? thickness : 1.0;
+    for (int k = 0; k < D; ++k)
+        if (k != axis) area *= std::max(hi[k] - lo[k], 0.0);
     return area;
 }
 

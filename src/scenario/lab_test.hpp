@@ -29,10 +29,13 @@ struct LabTestSpec {
     real cross_section = 0.0;      ///< loaded area (3D) [m^2]; 0: the bounding box (tension: the gauge section)
 };
 
-/// The area of the particles' section by the plane x_axis = level [m^2]: each particle that the plane cuts at a
-/// distance h < r from its centre adds its chord 2 sqrt(r^2 - h^2) times `thickness` (2D, a disc of that
-/// thickness) or the disc pi (r^2 - h^2) (3D). On a hexagonal lattice of touching discs whose row of centres
-/// lies in the plane it is the row's length, N 2r, times the thickness: the width the lattice's columns carry.
+/// The gauge section [m^2]: the extent across the axis of the particles' section by the plane x_axis = level,
+/// from its first to its last solid point. A particle that the plane cuts at a distance h < r from its centre
+/// is cut along a chord (2D) or a disc (3D) of half-width sqrt(r^2 - h^2). 2D: the width from the chords' first
+/// to their last end, times `thickness`; 3D: the rectangle of the discs' extents along the other two axes (a
+/// box specimen's section). On a hexagonal lattice of rows of N touching discs, every other row shifted by r,
+/// it is N 2r whether the plane runs through a row of centres or midway between two rows: the width the
+/// lattice's columns carry, where the bounding box adds the shifted rows' r.
 template <int D>
 real gauge_section_area(const ParticleStore<D>& particles, int axis, real level, real thickness);
 

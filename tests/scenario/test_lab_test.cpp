@@ -138,13 +138,15 @@ TEST(LabTest, DirectTensionStressIsTheGripForceOverTheGaugeSection) {
     const nlohmann::json j = tension.results(w);
     EXPECT_DOUBLE_EQ(j["gauge_section"].get<double>(), 2 * per_row * r * thickness);
     EXPECT_DOUBLE_EQ(j["width"].get<double>(), (2 * per_row + 1) * r);  // the bounding box, for the lateral strain
-    // Off the row of centres the section is the chords: at h = r/2 from row 2, 8 chords of sqrt(3) r.
-    EXPECT_DOUBLE_EQ(gauge_section_area<2>(w.particles, 1, 2 * row_pitch + 0.5 * r, 1.0), 8 * std::sqrt(3.0) * r);
-    // 3D: a sphere cut at h from its centre adds the disc pi (r^2 - h^2).
+    // Midway between rows 2 and 3 the chords (r each) of both rows span 16 r too; at r/2 above row 2 only its
+    // chords (sqrt(3) r each) reach the plane: from -sqrt(3) r / 2 to 14 r + sqrt(3) r / 2.
+    EXPECT_NEAR(gauge_section_area<2>(w.particles, 1, 2.5 * row_pitch, 1.0), 16 * r, 1e-15);
+    EXPECT_NEAR(gauge_section_area<2>(w.particles, 1, 2 * row_pitch + 0.5 * r, 1.0), 14 * r + std::sqrt(3.0) * r, 1e-15);
+    // 3D: the rectangle of the section discs (radius sqrt(r^2 - h^2)); a sphere out of reach adds nothing.
     ParticleStore<3> spheres;
     spheres.position = {test::v3(0, 0, 0), test::v3(0.01, 0, 0.6e-3), test::v3(0.02, 0, 2e-3)};
     spheres.radius = {1e-3, 1e-3, 1e-3};
-    EXPECT_DOUBLE_EQ(gauge_section_area<3>(spheres, 2, 0.0, 1.0), std::numbers::pi * (1e-6 + (1e-6 - 0.36e-6)));
+    EXPECT_NEAR(gauge_section_area<3>(spheres, 2, 0.0, 1.0), 11.8e-3 * 2e-3, 1e-18);
 }
 
 TEST(LabTest, DirectTensionGivesPositiveStrength) {
