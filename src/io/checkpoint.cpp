@@ -208,8 +208,9 @@ struct CheckpointAccess {
             }
             if (p.material[k] < 0 || p.material[k] >= Index(w.materials.size()))
                 in.refuse("particles.material", "particle", k, fmt::format("material {} is outside [0, {}]", p.material[k], w.materials.size() - 1));
-            if (std::uint8_t(p.constraint[k]) > 2)
-                in.refuse("particles.constraint", "particle", k, fmt::format("constraint {} is outside [0, 2]", int(p.constraint[k])));
+            if (std::uint8_t(p.constraint[k]) > std::uint8_t(Constraint::Pinned))
+                in.refuse("particles.constraint", "particle", k,
+                          fmt::format("constraint {} is outside [0, {}]", int(p.constraint[k]), int(Constraint::Pinned)));
             if (p.rotation_locked[k] > 1)
                 in.refuse("particles.rotation_locked", "particle", k, fmt::format("{} is neither 0 nor 1", int(p.rotation_locked[k])));
             // What the set-up fixes: the same as the scenario's particle of the same input number.
