@@ -1,6 +1,7 @@
 # rockdem_core: the whole library, one static archive; src/ is the include root.
 add_library(rockdem_core STATIC
   analysis/analytical.cpp
+  core/limits.cpp
   core/threads.cpp
   analysis/fragments.cpp
   analysis/stress_strain.cpp
@@ -11,6 +12,7 @@ add_library(rockdem_core STATIC
   specimen/bond_strength_spread.cpp
   engine/world.cpp
   engine/simd_lanes.cpp
+  io/input_file.cpp
   io/scenario_file.cpp
   io/output.cpp
   io/checkpoint.cpp

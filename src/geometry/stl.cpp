@@ -11,6 +11,8 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "core/limits.hpp"
+#include "io/input_file.hpp"
 
 namespace rockdem {
 
@@ -32,12 +34,23 @@ Vec3 TriangleMesh::upper() const {
 
 namespace {
 
-void check_triangle(const std::string& path, std::size_t index, const std::array<Vec3, 3>& t) {
-    for (const auto& v : t)
-        for (int k = 0; k < 3; ++k)
-            if (!std::isfinite(v[k])) throw InputError(path, "", fmt::format("triangle {} has a non-finite coordinate", index));
+/// A triangle read in the file's unit, scaled to metres: its coordinates must be finite and, scaled, within the
+/// limit on coordinates everywhere (kMaxMagnitude); its area must be positive.
+std::array<Vec3, 3> scaled_triangle(const std::string& path, std::size_t index, const std::array<Vec3, 3>& in_file, real scale) {
+    std::array<Vec3, 3> t;
+    for (std::size_t v = 0; v < 3; ++v)
+        for (int k = 0; k < 3; ++k) {
+            if (!std::isfinite(in_file[v][k]))
+                throw InputError(path, "", fmt::format("triangle {} has a non-finite coordinate", index));
+            t[v][k] = in_file[v][k] * scale;
+            if (!(std::abs(t[v][k]) <= kMaxMagnitude))
+                throw InputError(path, "", fmt::format("triangle {}: the coordinate {:g} times the scale {:g} is {:g} m, out of range: "
+                                                       "coordinates must be within +-{:g} m (check the scale)",
+                                                       index, in_file[v][k], scale, t[v][k], kMaxMagnitude));
+        }
     if (!(norm(cross(t[1] - t[0], t[2] - t[0])) > 0))
         throw InputError(path, "", fmt::format("triangle {} is degenerate (zero area)", index));
+    return t;
 }
 
 TriangleMesh read_binary(const std::string& path, const std::string& data, real scale) {
@@ -52,10 +65,9 @@ TriangleMesh read_binary(const std::string& path, const std::string& data, real 
             for (int k = 0; k < 3; ++k) {
                 float f;
                 std::memcpy(&f, rec + 12 + 12 * v + 4 * k, 4);
-                tri[std::size_t(v)][k] = real(f) * scale;
+                tri[std::size_t(v)][k] = real(f);
             }
-        check_triangle(path, t, tri);
-        m.triangles.push_back(tri);
+        m.triangles.push_back(scaled_triangle(path, t, tri, scale));
     }
     return m;
 }
@@ -66,9 +78,13 @@ TriangleMesh read_ascii(const std::string& path, const std::string& data, real s
     TriangleMesh m;
     std::array<Vec3, 3> tri{};
     int vertex = 0;
-    bool in_loop = false;
+    bool in_loop = false, ended = false;
     while (in >> word) {
-        if (word == "outer") {
+        if (ended) throw InputError(path, "", fmt::format("'{}' after 'endsolid': one solid per file", word));
+        if (word == "endsolid") {
+            ended = true;
+            std::getline(in, word);  // the solid's name
+        } else if (word == "outer") {
             if (!(in >> word) || word != "loop")
                 throw InputError(path, "", fmt::format("facet {}: 'outer' is not followed by 'loop'", m.triangles.size()));
             if (in_loop) throw InputError(path, "", fmt::format("facet {}: a loop opens inside a loop", m.triangles.size()));
@@ -80,7 +96,7 @@ TriangleMesh read_ascii(const std::string& path, const std::string& data, real s
                 std::string num;
                 if (!(in >> num)) throw InputError(path, "", fmt::format("facet {}: the file ends inside a vertex", m.triangles.size()));
                 // The whole token must be the number ("1.5abc" is not 1.5); "nan" and "inf" parse and are
-                // refused by check_triangle as non-finite.
+                // refused by scaled_triangle as non-finite.
                 std::size_t used = 0;
                 real value = 0;
                 try {
@@ -90,28 +106,26 @@ TriangleMesh read_ascii(const std::string& path, const std::string& data, real s
                 }
                 if (used == 0 || used != num.size())
                     throw InputError(path, "", fmt::format("facet {}: '{}' is not a number", m.triangles.size(), num));
-                tri[std::size_t(vertex)][k] = value * scale;
+                tri[std::size_t(vertex)][k] = value;
             }
             ++vertex;
         } else if (word == "endloop") {
             if (vertex != 3) throw InputError(path, "", fmt::format("facet {} has {} vertices, not 3", m.triangles.size(), vertex));
-            check_triangle(path, m.triangles.size(), tri);
-            m.triangles.push_back(tri);
+            m.triangles.push_back(scaled_triangle(path, m.triangles.size(), tri, scale));
             in_loop = false;
         }
     }
     if (in_loop) throw InputError(path, "", "the file ends inside a facet (truncated)");
+    if (!ended && !m.triangles.empty())
+        throw InputError(path, "", fmt::format("the file ends after {} facets without 'endsolid' (truncated?); a partial mesh is "
+                                               "not used", m.triangles.size()));
     return m;
 }
 
 }  // namespace
 
 TriangleMesh read_stl(const std::string& path, real scale) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path, "", "cannot open the STL file");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    const std::string data = ss.str();
+    const std::string data = read_input_file(path, "STL file", kMaxStlFileBytes);
     if (data.empty()) throw InputError(path, "", "the STL file is empty");
     TriangleMesh m;
     bool binary = false;

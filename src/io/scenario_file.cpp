@@ -15,6 +15,8 @@
 #include <toml++/toml.h>
 
 #include "core/error.hpp"
+#include "core/limits.hpp"
+#include "io/input_file.hpp"
 #include "analysis/analytical.hpp"
 #include "scenario/cutting.hpp"
 #include "scenario/lab_test.hpp"
@@ -26,10 +28,6 @@ namespace rockdem {
 namespace {
 
 constexpr real kInf = std::numeric_limits<real>::infinity();
-/// Sanity limit on every coordinate, length, size and velocity component read [m, m/s]: far beyond any rock
-/// specimen, and small enough that differences and squares of positions cannot overflow (the neighbour grid
-/// spans the bounding box of the particles).
-constexpr real kMaxMagnitude = 1e9;
 
 /// Allowed interval of a number, with its unit for the message.
 struct Range {
@@ -48,6 +46,17 @@ struct Range {
 constexpr Range positive(const char* unit) { return {0, kInf, true, false, unit}; }
 constexpr Range non_negative(const char* unit) { return {0, kInf, false, false, unit}; }
 
+/// Bounds of the particle, material and contact properties (docs/scenario_format.md, "Limits"): wide enough for
+/// grains of a micrometre to blocks of metres, and for mass scaling; narrow enough that masses, moments of
+/// inertia, critical time steps and contact forces stay finite and non-zero in double precision.
+constexpr Range kRadius{1e-9, 1e3, false, false, "m"};
+constexpr Range kDensity{1e-3, 1e9, false, false, "kg/m^3"};
+constexpr Range kThickness{1e-9, kMaxMagnitude, false, false, "m"};
+constexpr Range kFriction{0, 100, false, false, ""};
+constexpr Range normal_stiffness(const char* unit) { return {1, 1e16, false, false, unit}; }
+constexpr Range shear_stiffness(const char* unit) { return {0, 1e16, false, false, unit}; }
+constexpr Range bond_strength(const char* unit) { return {0, 1e20, false, false, unit}; }
+
 std::size_t edit_distance(const std::string& a, const std::string& b) {
     std::vector<std::size_t> row(b.size() + 1);
     for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
@@ -64,6 +73,10 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 }
 
 int line_of(const toml::node& n) { return int(n.source().begin.line); }
+/// "file:line" of a node (an included file's node names that file).
+std::string where(const toml::node& n) {
+    return fmt::format("{}:{}", n.source().path ? *n.source().path : std::string(), line_of(n));
+}
 
 /// Where TableReader echoes the values it reads (set while read_scenario runs).
 thread_local nlohmann::json* g_inputs = nullptr;
@@ -318,19 +331,43 @@ void apply_includes(toml::table& root, const std::string& file_name, int depth) 
     for (std::string path : paths) {
         if (!path.empty() && path[0] != '/')
             path = (std::filesystem::path(file_name).parent_path() / path).string();
-        std::ifstream in(path);
-        if (!in) throw InputError(file_name, "include", "cannot open '" + path + "'", line);
-        std::stringstream ss;
-        ss << in.rdbuf();
+        std::string text;
+        try {
+            text = read_input_file(path, "TOML file", kMaxTomlFileBytes);
+        } catch (const InputError& e) {
+            throw InputError(file_name, "include", "'" + path + "': " + e.reason(), line);
+        }
         toml::table other;
         try {
-            other = toml::parse(ss.str(), path);
+            other = toml::parse(text, path);
         } catch (const toml::parse_error& e) {
             throw InputError(path, "", "TOML syntax error: " + std::string(e.description()), int(e.source().begin.line));
         }
         apply_includes(other, path, depth + 1);
         merge_into(root, other);
     }
+}
+
+/// Two particles whose centres are the same point (the first such pair in the order of positions), found in
+/// O(N log N) by sorting the indices by position; none: nullopt. The contact normal of such a pair is undefined.
+template <int D>
+std::optional<std::pair<std::size_t, std::size_t>> coincident_pair(const std::vector<Vec<D>>& positions) {
+    std::vector<std::size_t> order(positions.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    auto less = [&](std::size_t a, std::size_t b) {
+        return std::lexicographical_compare(positions[a].c.begin(), positions[a].c.end(), positions[b].c.begin(), positions[b].c.end());
+    };
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return less(a, b) || (!less(b, a) && a < b); });
+    for (std::size_t k = 1; k < order.size(); ++k)
+        if (positions[order[k - 1]] == positions[order[k]]) return std::pair{order[k - 1], order[k]};
+    return std::nullopt;
+}
+
+template <int D>
+std::string position_text(const Vec<D>& x) {
+    std::string t;
+    for (int k = 0; k < D; ++k) t += fmt::format("{}{:g}", k ? ", " : "", x[k]);
+    return "[" + t + "] m";
 }
 
 const std::vector<std::string> kScenarioTypes = {"free", "compression", "tension", "brazilian", "cutting"};
@@ -358,8 +395,8 @@ std::unique_ptr<Experiment<D>> read_experiment(TableReader& root, World<D>& w, c
         spec.stop_fraction = s.number("stop_fraction", Range{0, 1, true, true, ""}, spec.stop_fraction);
         spec.max_strain = s.number("max_strain", Range{0, 1, true, false, ""}, spec.max_strain);
         if (type != "tension") {
-            spec.platen_friction = s.number("platen_friction", non_negative(""), 0.0);
-            spec.platen_stiffness = s.number("platen_stiffness", non_negative(D == 2 ? "Pa" : "N/m"), 0.0);
+            spec.platen_friction = s.number("platen_friction", kFriction, 0.0);
+            spec.platen_stiffness = s.number("platen_stiffness", shear_stiffness(D == 2 ? "Pa" : "N/m"), 0.0);
         } else {
             spec.grip_thickness = s.number("grip_thickness", non_negative("m"), 0.0);
         }
@@ -379,9 +416,9 @@ std::unique_ptr<Experiment<D>> read_experiment(TableReader& root, World<D>& w, c
         c.start_gap = s.number("start_gap", non_negative("m"), 0.0);
         c.cut_length = s.number("cut_length", non_negative("m"), 0.0);
         c.support_thickness = s.number("support_thickness", non_negative("m"), 0.0);
-        c.tool_normal_stiffness = s.number("tool_normal_stiffness", positive(k_unit), c.tool_normal_stiffness);
-        c.tool_shear_stiffness = s.number("tool_shear_stiffness", non_negative(k_unit), c.tool_normal_stiffness);
-        c.tool_friction = s.number("tool_friction", non_negative(""), c.tool_friction);
+        c.tool_normal_stiffness = s.number("tool_normal_stiffness", normal_stiffness(k_unit), c.tool_normal_stiffness);
+        c.tool_shear_stiffness = s.number("tool_shear_stiffness", shear_stiffness(k_unit), c.tool_normal_stiffness);
+        c.tool_friction = s.number("tool_friction", kFriction, c.tool_friction);
         c.rock_tensile_strength = s.number("rock_tensile_strength", positive("Pa"), c.rock_tensile_strength);
         c.rock_compressive_strength = s.number("rock_compressive_strength", positive("Pa"), c.rock_compressive_strength);
         c.stress_distribution_factor = s.number("stress_distribution_factor", non_negative(""), 1.0);
@@ -429,7 +466,7 @@ std::unique_ptr<Experiment<D>> read_experiment(TableReader& root, World<D>& w, c
                 path = (std::filesystem::path(root.file()).parent_path() / path).string();
             std::error_code ec;
             if (!std::filesystem::is_regular_file(path, ec)) s.fail("tool_file", "cannot open the STL file '" + path + "'");
-            const real scale = s.number("tool_scale", positive("(m per file unit)"), 1.0);
+            const real scale = s.number("tool_scale", Range{1e-9, 1e9, false, false, "m per file unit"}, 1.0);
             const Vec3 deg = s.vector<3>("tool_orientation_deg", Vec3{});
             for (int k = 0; k < 3; ++k)
                 if (!(std::abs(deg[k]) <= 360))
@@ -459,7 +496,7 @@ std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
         const toml::node* sn = root.node("simulation");
         TableReader s(*sn->as_table(), "simulation", file);
         s.integer("dimension", 2, 3);
-        if constexpr (D == 2) w.settings.thickness = s.number("thickness", positive("m"), 1.0);
+        if constexpr (D == 2) w.settings.thickness = s.number("thickness", kThickness, 1.0);
         const bool has_duration = s.has("duration"), has_steps = s.has("steps");
         if (has_duration && has_steps) s.fail("steps", "give only one of simulation.duration [s] and simulation.steps");
         if (sc.type == "free" && !has_duration && !has_steps)
@@ -494,7 +531,7 @@ std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
         Material mat;
         mat.name = m.string("name");
         if (w.find_material(mat.name) >= 0) m.fail("name", "material '" + mat.name + "' is defined twice");
-        mat.density = m.number("density", positive("kg/m^3"));
+        mat.density = m.number("density", kDensity);
         mat.translational_damping = m.number("translational_damping", Range{0, 1, false, true, ""}, 0.0);
         mat.rotational_damping = m.number("rotational_damping", Range{0, 1, false, true, ""}, mat.translational_damping);
         m.finish();
@@ -515,6 +552,7 @@ std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
     const char* stiffness_unit = D == 2 ? "Pa (N/m per m of thickness)" : "N/m";
     const char* strength_unit = D == 2 ? "N/m (per m of thickness)" : "N";
     int interaction_index = 0;
+    std::map<std::pair<Index, Index>, std::pair<int, std::string>> interaction_of_pair;  // -> (index, file:line)
     for (const toml::table* t : tables(root, "interactions", true)) {
         TableReader c(*t, "interactions", file);
         c.echo_as(fmt::format("interactions[{}]", interaction_index++));
@@ -528,12 +566,18 @@ std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
             ab[k] = w.find_material(name);
             if (ab[k] < 0) c.fail("materials", "unknown material '" + name + "'");
         }
+        const auto [first, is_new] = interaction_of_pair.try_emplace(std::minmax(ab[0], ab[1]), interaction_index - 1, where(*mn));
+        if (!is_new)
+            c.fail("materials", fmt::format("interactions[{}] gives the pair [\"{}\", \"{}\"] again: interactions[{}] ({}) "
+                                            "already does (in either order); give one interaction per pair of materials",
+                                            interaction_index - 1, w.materials[std::size_t(ab[0])].name,
+                                            w.materials[std::size_t(ab[1])].name, first->second.first, first->second.second));
         ContactParams p;
-        p.normal_stiffness = c.number("normal_stiffness", positive(stiffness_unit));
-        p.shear_stiffness = c.number("shear_stiffness", non_negative(stiffness_unit), p.normal_stiffness);
-        p.friction_coefficient = c.number("friction_coefficient", non_negative(""), 0.0);
-        p.bond_tensile_strength = c.number("bond_tensile_strength", non_negative(strength_unit), 0.0);
-        p.bond_shear_strength = c.number("bond_shear_strength", non_negative(strength_unit), 0.0);
+        p.normal_stiffness = c.number("normal_stiffness", normal_stiffness(stiffness_unit));
+        p.shear_stiffness = c.number("shear_stiffness", shear_stiffness(stiffness_unit), p.normal_stiffness);
+        p.friction_coefficient = c.number("friction_coefficient", kFriction, 0.0);
+        p.bond_tensile_strength = c.number("bond_tensile_strength", bond_strength(strength_unit), 0.0);
+        p.bond_shear_strength = c.number("bond_shear_strength", bond_strength(strength_unit), 0.0);
         c.finish();
         w.set_interaction(ab[0], ab[1], p);
     }
@@ -541,13 +585,14 @@ std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
     // [specimen], then [[particles]] (listed by hand; required when there is no specimen)
     const bool has_specimen = root.has("specimen");
     const bool specimen_file = has_specimen && read_specimen<D>(root, w, sc, material_by_name);
-    for (const toml::table* t : tables(root, "particles", !has_specimen)) {
+    const std::vector<const toml::table*> particle_tables = tables(root, "particles", !has_specimen);
+    for (const toml::table* t : particle_tables) {
         TableReader pr(*t, fmt::format("particles[{}]", w.particles.size()), file);
         ParticleSpec<D> spec;
         spec.position = pr.vector<D>("position");
         spec.velocity = pr.vector<D>("velocity", Vec<D>{});
         spec.angular_velocity = pr.spin<D>("angular_velocity");
-        spec.radius = pr.number("radius", positive("m"));
+        spec.radius = pr.number("radius", kRadius);
         spec.material = material_by_name(pr, "material");
         const std::string c = pr.choice("constraint", {"free", "fixed", "velocity"}, "free");
         spec.constraint = c == "free" ? Constraint::Free : c == "fixed" ? Constraint::Fixed : Constraint::PrescribedVelocity;
@@ -555,6 +600,20 @@ std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
         pr.finish();
         w.add_particle(spec);
     }
+    if (w.particles.size() == 0)
+        root.fail("particles", "the scenario has no particles: give at least one [[particles]] table or a [specimen]");
+    const std::size_t listed_from = std::size_t(w.particles.size()) - particle_tables.size();
+    if (!particle_tables.empty())
+        if (const auto same = coincident_pair(w.particles.position)) {
+            auto name = [&](std::size_t k) {
+                return k >= listed_from ? fmt::format("particles[{}] (line {})", k - listed_from, line_of(*particle_tables[k - listed_from]))
+                                        : fmt::format("specimen particle {}", k);
+            };
+            throw InputError(file, "particles", fmt::format("{} and {} are at the same position ({}): every particle needs a "
+                                                            "centre of its own", name(same->first), name(same->second),
+                                                            position_text(w.particles.position[same->first])),
+                             same->second >= listed_from ? line_of(*particle_tables[same->second - listed_from]) : 0);
+        }
 
     // [[walls]]
     for (const toml::table* t : tables(root, "walls", false)) {
@@ -712,26 +771,55 @@ bool read_specimen(TableReader& root, World<D>& w, Scenario& sc,
     std::vector<real> radii;
     std::vector<std::uint8_t> fixed;
     std::vector<Index> materials_of;
+    std::vector<long> rows;  // an imported particle's row in the file
     real domain_volume = 0;  // the generated packing's domain (0: imported)
     const bool from_file = r.has("file");
     if (from_file) {
         std::string path = r.string("file");
         if (!path.empty() && path[0] != '/' && !root.file().empty())
             path = (std::filesystem::path(root.file()).parent_path() / path).string();
-        std::ifstream in(path);
-        if (!in) r.fail("file", "cannot open the specimen file '" + path + "'");
-        std::string line;
-        std::getline(in, line);
-        std::vector<std::string> columns;
-        {
-            std::stringstream hs(line);
-            std::string c;
-            while (std::getline(hs, c, ',')) {
-                while (!c.empty() && (c.back() == '\r' || c.back() == ' ')) c.pop_back();
-                while (!c.empty() && c.front() == ' ') c.erase(c.begin());
-                columns.push_back(c.substr(0, c.find(' ')));  // "x [m]" -> "x"
-            }
+        std::ifstream in;
+        try {
+            in = open_input_file(path, "CSV file", kMaxCsvFileBytes);
+        } catch (const InputError& e) {
+            r.fail("file", "'" + path + "': " + e.reason());
         }
+        // Rows are read into a buffer of bounded size: a device or a binary file cannot exhaust the memory.
+        std::string buffer(kMaxCsvRowBytes + 1, '\0'), line;
+        std::uintmax_t bytes = 0;
+        long row = 0;
+        auto next_row = [&]() {
+            in.getline(buffer.data(), std::streamsize(buffer.size()));
+            const std::size_t got = std::size_t(in.gcount());
+            if (got == 0 && in.eof()) return false;
+            ++row;
+            if (in.fail() && !in.eof())
+                throw InputError(path, "", fmt::format("row {} is longer than {} (not a CSV text file?)", row,
+                                                       byte_size_text(kMaxCsvRowBytes)), int(row));
+            if ((bytes += got) > kMaxCsvFileBytes)
+                throw InputError(path, "", fmt::format("is larger than the limit of {} for a CSV file (a device or an endless "
+                                                       "file?)", byte_size_text(kMaxCsvFileBytes)));
+            line.assign(buffer.data(), in.eof() ? got : got - 1);  // less the '\n' taken
+            in.clear(in.rdstate() & std::ios::eofbit);
+            while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
+            return true;
+        };
+        auto trimmed = [](std::string c) {
+            while (!c.empty() && (c.back() == '\r' || c.back() == ' ')) c.pop_back();
+            while (!c.empty() && c.front() == ' ') c.erase(c.begin());
+            return c;
+        };
+        auto cells_of = [&](const std::string& text) {
+            std::vector<std::string> cells;
+            std::stringstream ls(text);
+            std::string c;
+            while (std::getline(ls, c, ',')) cells.push_back(trimmed(c));
+            return cells;
+        };
+        if (!next_row()) r.fail("file", "'" + path + "' is empty: the first row must be a header such as x,y,radius");
+        if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a UTF-8 byte-order mark
+        std::vector<std::string> columns = cells_of(line);
+        for (auto& c : columns) c = c.substr(0, c.find(' '));  // "x [m]" -> "x"
         auto column = [&](const std::string& name) {
             for (std::size_t k = 0; k < columns.size(); ++k)
                 if (columns[k] == name) return int(k);
@@ -744,43 +832,57 @@ bool read_specimen(TableReader& root, World<D>& w, Scenario& sc,
         for (int k = 0; k < D; ++k)
             if (cx[k] < 0) r.fail("file", fmt::format("{}: the header needs columns {} and radius", path, D == 2 ? "x,y" : "x,y,z"));
         if (cr < 0) r.fail("file", path + ": the header needs a radius column");
-        long row = 1;
-        while (std::getline(in, line)) {
-            ++row;
-            if (line.empty() || line == "\r") continue;
-            std::vector<std::string> cells;
-            std::stringstream ls(line);
-            std::string c;
-            while (std::getline(ls, c, ',')) cells.push_back(c);
+        if (D == 2 && column("z") >= 0)
+            r.fail("file", fmt::format("{}: the header has a z column (column {}): a 3D specimen, but simulation.dimension = 2",
+                                       path, column("z") + 1));
+        const long max_rows = max_particles_in_memory(D);
+        while (next_row()) {
+            if (line.empty()) continue;
+            const std::vector<std::string> cells = cells_of(line);
+            if (cells.size() > columns.size())
+                throw InputError(path, "", fmt::format("row {} has {} columns, more than the {} of the header", row, cells.size(),
+                                                       columns.size()), int(row));
             auto value = [&](int col) {
                 if (col < 0 || col >= int(cells.size()))
-                    throw InputError(path, "", fmt::format("row {}: missing column {}", row, col >= 0 ? columns[std::size_t(col)] : ""), int(row));
+                    throw InputError(path, "", fmt::format("row {}: missing column {} ({})", row, col + 1, col >= 0 ? columns[std::size_t(col)] : ""), int(row));
+                const std::string& cell = cells[std::size_t(col)];
+                std::size_t used = 0;
+                real v = 0;
                 try {
-                    std::size_t used = 0;
-                    const real v = std::stod(cells[std::size_t(col)], &used);
-                    if (!std::isfinite(v) || std::abs(v) > kMaxMagnitude) throw std::invalid_argument("not finite");
-                    return v;
+                    v = std::stod(cell, &used);
                 } catch (const std::exception&) {
-                    throw InputError(path, "", fmt::format("row {}: '{}' is not a finite number of magnitude at most {:g} ({})", row, cells[std::size_t(col)], kMaxMagnitude, columns[std::size_t(col)]), int(row));
+                    used = 0;
                 }
+                if (used == 0 || used != cell.size() || !std::isfinite(v) || std::abs(v) > kMaxMagnitude)
+                    throw InputError(path, "", fmt::format("row {}, column {} ({}): '{}' is not a finite number of magnitude at most {:g}",
+                                                           row, col + 1, columns[std::size_t(col)], cell, kMaxMagnitude), int(row));
+                return v;
             };
+            if (long(positions.size()) >= max_rows) check_run_memory(real(positions.size() + 1), D, path, "");
             Vec<D> x;
             for (int k = 0; k < D; ++k) x[k] = value(cx[k]);
             const real radius = value(cr);
-            if (!(radius > 0)) throw InputError(path, "radius", fmt::format("row {}: radius {:g} m must be > 0", row, radius), int(row));
+            if (!kRadius.contains(radius))
+                throw InputError(path, "radius", fmt::format("row {}, column {}: radius {:g} m is outside {}", row, cr + 1, radius, kRadius.text()), int(row));
             positions.push_back(x);
             radii.push_back(radius);
+            rows.push_back(row);
             fixed.push_back(cf >= 0 && value(cf) != 0 ? 1 : 0);
             Index m = material;
             if (cm >= 0 && cm < int(cells.size())) {
-                std::string name = cells[std::size_t(cm)];
-                while (!name.empty() && (name.back() == '\r' || name.back() == ' ')) name.pop_back();
+                const std::string& name = cells[std::size_t(cm)];
                 m = w.find_material(name);
                 if (m < 0) throw InputError(path, "material", fmt::format("row {}: unknown material '{}'", row, name), int(row));
             }
             materials_of.push_back(m);
         }
+        if (in.bad()) throw InputError(path, "", "cannot be read (an error reading the CSV file)");
         if (positions.empty()) r.fail("file", path + " lists no particles");
+        if (const auto same = coincident_pair(positions))
+            throw InputError(path, "", fmt::format("rows {} and {} place two particles at the same position ({}): "
+                                                   "every particle needs a centre of its own",
+                                                   rows[same->first], rows[same->second], position_text(positions[same->first])),
+                             int(rows[same->second]));
         sc.specimen = {{"source", path}, {"count", positions.size()}};
     } else {
         PackingSpec<D> spec;
@@ -804,11 +906,11 @@ bool read_specimen(TableReader& root, World<D>& w, Scenario& sc,
             if constexpr (D == 3) spec.size[2] = size[1];
         }
         spec.origin = r.vector<D>("origin", Vec<D>{});
-        spec.radius_min = r.number("radius_min", positive("m"));
-        spec.radius_max = r.number("radius_max", positive("m"));
+        spec.radius_min = r.number("radius_min", kRadius);
+        spec.radius_max = r.number("radius_max", kRadius);
         const bool by_count = r.has("count"), by_fraction = r.has("solid_fraction");
         if (by_count == by_fraction) r.fail("count", "give exactly one of specimen.count and specimen.solid_fraction");
-        if (by_count) spec.count = r.integer("count", 1, 50'000'000);
+        if (by_count) spec.count = r.integer("count", 1, kMaxSpecimenCount);
         if (by_fraction) spec.solid_fraction = r.number("solid_fraction", Range{0, D == 2 ? 0.95 : 0.75, true, false, ""});
         spec.seed = std::uint64_t(r.integer("seed", 0, std::numeric_limits<long>::max(), 1));
         spec.growth_sweeps = r.integer("growth_sweeps", 10, 10'000'000, spec.growth_sweeps);
@@ -934,11 +1036,7 @@ Scenario read_scenario(const std::string& text, const std::string& file_name, co
 void merge_scenario_tables(toml::table& into, const toml::table& from) { merge_into(into, from); }
 
 Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides) {
-    std::ifstream in(path);
-    if (!in) throw InputError(path, "", "cannot open the scenario file");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return read_scenario(ss.str(), path, overrides);
+    return read_scenario(read_input_file(path, "scenario file", kMaxTomlFileBytes), path, overrides);
 }
 
 }  // namespace rockdem

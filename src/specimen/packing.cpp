@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "core/limits.hpp"
 #include "core/random.hpp"
 #include "neighbour/cell_grid.hpp"
 #include "neighbour/space_filling_curve.hpp"
@@ -102,9 +103,17 @@ Packing<D> generate_packing(const PackingSpec<D>& s) {
             throw InputError("", "specimen.solid_fraction",
                              fmt::format("{:g} is outside (0, {:g}] (give specimen.count or a reachable solid fraction)",
                                          s.solid_fraction, max_fraction));
-        n = long(std::lround(s.solid_fraction * domain / mean_measure<D>(s.radius_min, s.radius_max)));
+        // The count, as a real first: a large domain of small particles may need more than a long can hold.
+        const real wanted = s.solid_fraction * domain / mean_measure<D>(s.radius_min, s.radius_max);
+        if (!(wanted <= real(kMaxSpecimenCount)))
+            throw InputError("", "specimen.solid_fraction",
+                             fmt::format("{:g} of the specimen's {:g} m{} needs about {:.3g} particles, more than the limit of "
+                                         "{} (use a smaller specimen or larger radii)",
+                                         s.solid_fraction, domain, D == 2 ? "^2" : "^3", wanted, kMaxSpecimenCount));
+        n = long(std::lround(wanted));
         if (n < 1) n = 1;
     }
+    check_run_memory(real(n), D, "", s.count > 0 ? "specimen.count" : "specimen.solid_fraction");
     Random rng(s.seed);
     Packing<D> pk;
     pk.radius.resize(std::size_t(n));

@@ -266,11 +266,11 @@ weibull_modulus = 3
 
 TEST(ScenarioFile, NegativeRadius) {
     const std::string text = edit(kValid2D, "velocity = [-1.0, 0.0]\nradius = 0.001", "velocity = [-1.0, 0.0]\nradius = -0.001");
-    const std::string what = expect_input_error(text, "particles[1].radius", {"-0.001 is outside (0, inf] m"});
+    const std::string what = expect_input_error(text, "particles[1].radius", {"-0.001 is outside [1e-09, 1000] m"});
     // The line of the key is in the message: "bad.toml:LINE: particles[1].radius: ..."
     const int line = line_of(text, "radius = -0.001");
     EXPECT_EQ(what.rfind(fmt::format("bad.toml:{}: particles[1].radius: ", line), 0), 0u) << what;
-    expect_input_error(edit(kValid2D, "radius = 0.001", "radius = 0.0"), "particles[0].radius", {"0 is outside (0, inf] m"});
+    expect_input_error(edit(kValid2D, "radius = 0.001", "radius = 0.0"), "particles[0].radius", {"0 is outside [1e-09, 1000] m"});
 }
 
 TEST(ScenarioFile, UnknownMaterial) {
@@ -283,7 +283,7 @@ TEST(ScenarioFile, UnknownMaterial) {
 }
 
 TEST(ScenarioFile, MissingKey) {
-    expect_input_error(edit(kValid2D, "radius = 0.001\n", ""), "particles[0].radius", {"missing", "(0, inf] m"});
+    expect_input_error(edit(kValid2D, "radius = 0.001\n", ""), "particles[0].radius", {"missing", "[1e-09, 1000] m"});
     expect_input_error(edit(kValid2D, "duration = 5e-6\n", ""), "simulation.duration", {"missing", "simulation.steps"});
     expect_input_error(edit(kValid2D, "density = 2650.0\n", ""), "materials.density", {"missing"});
     expect_input_error(edit(kValid2D, "position = [-0.001001, 0.0]\n", ""), "particles[0].position", {"missing"});
@@ -310,7 +310,7 @@ TEST(ScenarioFile, UnknownKeySuggestsTheNearestKnownOne) {
 
 TEST(ScenarioFile, WrongType) {
     expect_input_error(edit(kValid2D, "radius = 0.001", "radius = \"big\""), "particles[0].radius",
-                       {"must be a number in (0, inf] m"});
+                       {"must be a number in [1e-09, 1000] m"});
     expect_input_error(edit(kValid2D, "duration = 5e-6", "steps = 1.5"), "simulation.steps", {"must be an integer"});
     expect_input_error(edit(kValid2D, "position = [-0.001001, 0.0]", "position = [-0.001001, 0.0, 0.0]"),
                        "particles[0].position", {"must be an array of 2 numbers (2D)"});
@@ -324,9 +324,9 @@ TEST(ScenarioFile, ValueOutOfRange) {
     expect_input_error(edit(kValid2D, "translational_damping = 0.2", "translational_damping = 1.5"),
                        "materials.translational_damping", {"1.5 is outside [0, 1)"});
     expect_input_error(edit(kValid2D, "density = 2650.0", "density = -5.0"), "materials.density",
-                       {"-5 is outside (0, inf] kg/m^3"});
+                       {"-5 is outside [0.001, 1e+09] kg/m^3"});
     expect_input_error(edit(kValid2D, "friction_coefficient = 0.5", "friction_coefficient = -0.1"),
-                       "interactions.friction_coefficient", {"-0.1 is outside [0, inf]"});
+                       "interactions.friction_coefficient", {"-0.1 is outside [0, 100]"});
     expect_input_error(edit(kValid2D, "output_interval = 5", "output_interval = 0"), "simulation.output_interval",
                        {"0 is outside [1, "});
     expect_input_error(edit(kValid2D, "type = \"plane\"", "type = \"sphere\""), "walls[0].type",
