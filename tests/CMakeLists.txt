@@ -24,6 +24,7 @@ add_executable(rockdem_tests
   io/test_scenario_file.cpp
   io/test_checkpoint.cpp
   io/test_fuzz_scenarios.cpp
+  io/test_input_limits.cpp
   analysis/test_analytical.cpp
   analysis/test_fragments.cpp
   io/test_vtk_writer.cpp

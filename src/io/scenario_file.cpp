@@ -372,9 +372,11 @@ std::string position_text(const Vec<D>& x) {
 
 const std::vector<std::string> kScenarioTypes = {"free", "compression", "tension", "brazilian", "cutting"};
 
-/// [specimen]: generate a dense random packing, or import one from CSV, and bond it. True for a CSV file.
+/// [specimen]: generate a dense random packing, or import one from CSV, and bond it. True for a CSV file, whose
+/// row of each particle goes into `file_rows`.
 template <int D>
-bool read_specimen(TableReader& root, World<D>& w, Scenario& sc, const std::function<Index(TableReader&, const std::string&)>& material_by_name);
+bool read_specimen(TableReader& root, World<D>& w, Scenario& sc, const std::function<Index(TableReader&, const std::string&)>& material_by_name,
+                   std::vector<long>& file_rows);
 
 /// [scenario]: the experiment that drives the run.
 template <int D>
@@ -584,7 +586,8 @@ std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
 
     // [specimen], then [[particles]] (listed by hand; required when there is no specimen)
     const bool has_specimen = root.has("specimen");
-    const bool specimen_file = has_specimen && read_specimen<D>(root, w, sc, material_by_name);
+    std::vector<long> file_rows;
+    const bool specimen_file = has_specimen && read_specimen<D>(root, w, sc, material_by_name, file_rows);
     const std::vector<const toml::table*> particle_tables = tables(root, "particles", !has_specimen);
     for (const toml::table* t : particle_tables) {
         TableReader pr(*t, fmt::format("particles[{}]", w.particles.size()), file);
@@ -606,8 +609,10 @@ std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
     if (!particle_tables.empty())
         if (const auto same = coincident_pair(w.particles.position)) {
             auto name = [&](std::size_t k) {
-                return k >= listed_from ? fmt::format("particles[{}] (line {})", k - listed_from, line_of(*particle_tables[k - listed_from]))
-                                        : fmt::format("specimen particle {}", k);
+                if (k >= listed_from)
+                    return fmt::format("particles[{}] (line {})", k - listed_from, line_of(*particle_tables[k - listed_from]));
+                if (specimen_file) return fmt::format("row {} of '{}'", file_rows[k], sc.specimen["source"].get<std::string>());
+                return fmt::format("specimen particle {}", k);
             };
             throw InputError(file, "particles", fmt::format("{} and {} are at the same position ({}): every particle needs a "
                                                             "centre of its own", name(same->first), name(same->second),
@@ -762,7 +767,7 @@ std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
 
 template <int D>
 bool read_specimen(TableReader& root, World<D>& w, Scenario& sc,
-                   const std::function<Index(TableReader&, const std::string&)>& material_by_name) {
+                   const std::function<Index(TableReader&, const std::string&)>& material_by_name, std::vector<long>& rows) {
     const toml::node* n = root.node("specimen");
     if (!n->is_table()) root.fail("specimen", "must be a table [specimen]");
     TableReader r(*n->as_table(), "specimen", root.file());
@@ -771,7 +776,6 @@ bool read_specimen(TableReader& root, World<D>& w, Scenario& sc,
     std::vector<real> radii;
     std::vector<std::uint8_t> fixed;
     std::vector<Index> materials_of;
-    std::vector<long> rows;  // an imported particle's row in the file
     real domain_volume = 0;  // the generated packing's domain (0: imported)
     const bool from_file = r.has("file");
     if (from_file) {

@@ -173,3 +173,35 @@ TEST(Stl, ConicalPickHasItsTipAndCone) {
     EXPECT_NEAR(rounded.lower()[2], 0.002 / std::sin(half) - 0.002, 1e-12);
     EXPECT_GT(rounded.triangles.size(), sharp.triangles.size());
 }
+
+TEST(Stl, CoordinatesBeyondTheLimitAndTruncatedFilesAreRefused) {
+    // A binary coordinate of 1e30 (the limit on coordinates everywhere is 1e9 m).
+    std::string huge = tetra_binary();
+    const float big = 1e30f;
+    std::memcpy(huge.data() + 84 + 12, &big, 4);
+    EXPECT_TRUE(has(error_of(huge), "triangle 0: the coordinate 1e+30 times the scale 1 is 1e+30 m, out of range: coordinates "
+                                    "must be within +-1e+09 m"))
+        << error_of(huge);
+    // A scale that takes finite coordinates out of range names the scale, not a degenerate triangle.
+    const std::string tetra = temp_file("scaled.stl", kTetra);
+    try {
+        read_stl(tetra, 1e300);
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_TRUE(has(e.reason(), "triangle 0: the coordinate 1 times the scale 1e+300 is 1e+300 m, out of range")) << e.reason();
+    }
+    // An ASCII file cut off between facets, without endsolid: no partial mesh.
+    std::string cut = kTetra;
+    cut.resize(cut.find("facet normal 0 -1 0"));
+    EXPECT_TRUE(has(error_of(cut), "the file ends after 1 facets without 'endsolid' (truncated?)")) << error_of(cut);
+    EXPECT_TRUE(has(error_of(std::string(kTetra) + "facet\n"), "'facet' after 'endsolid'"));
+    // A folder.
+    const auto folder = std::filesystem::temp_directory_path() / "rockdem_test_stl_folder";
+    std::filesystem::create_directories(folder);
+    try {
+        read_stl(folder.string());
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.reason(), "is a folder, not a STL file");
+    }
+}
