@@ -19,6 +19,7 @@
 #include "analysis/analytical.hpp"
 #include "core/error.hpp"
 #include "core/threads.hpp"
+#include "io/input_file.hpp"
 #include "io/scenario_file.hpp"
 #include "scenario/builtin.hpp"
 #include "scenario/calibration.hpp"
@@ -213,11 +214,7 @@ int main(int argc, char** argv) {
             if (const auto* b = rockdem::find_builtin_scenario(sweep_scenario); b && !std::ifstream(sweep_scenario)) {
                 text = b->text;
             } else {
-                std::ifstream in(sweep_scenario);
-                if (!in) throw rockdem::InputError(sweep_scenario, "", "cannot open the scenario file");
-                std::stringstream ss;
-                ss << in.rdbuf();
-                text = ss.str();
+                text = rockdem::read_input_file(sweep_scenario, "scenario file", rockdem::kMaxTomlFileBytes);
             }
             std::vector<rockdem::SweepAxis> axes;
             for (const auto& v : sweep_vary) axes.push_back(rockdem::parse_sweep_axis(v));
@@ -236,11 +233,7 @@ int main(int argc, char** argv) {
                 if (const auto* b = rockdem::find_builtin_scenario(cal_scenario); b && !std::ifstream(cal_scenario)) {
                     copt.scenario_text = b->text;
                 } else {
-                    std::ifstream in(cal_scenario);
-                    if (!in) throw rockdem::InputError(cal_scenario, "", "cannot open the scenario file");
-                    std::stringstream ss;
-                    ss << in.rdbuf();
-                    copt.scenario_text = ss.str();
+                    copt.scenario_text = rockdem::read_input_file(cal_scenario, "scenario file", rockdem::kMaxTomlFileBytes);
                     copt.scenario_file = cal_scenario;
                 }
             }

@@ -56,6 +56,9 @@ constexpr Range kFriction{0, 100, false, false, ""};
 constexpr Range normal_stiffness(const char* unit) { return {1, 1e16, false, false, unit}; }
 constexpr Range shear_stiffness(const char* unit) { return {0, 1e16, false, false, unit}; }
 constexpr Range bond_strength(const char* unit) { return {0, 1e20, false, false, unit}; }
+/// A bonding gap wider than the largest particle would bond particles that are not neighbours (and make the
+/// neighbour search quadratic).
+constexpr Range gap_tolerance(real largest_radius) { return {0, largest_radius, false, false, "m (at most the largest radius)"}; }
 
 std::size_t edit_distance(const std::string& a, const std::string& b) {
     std::vector<std::size_t> row(b.size() + 1);
@@ -709,7 +712,10 @@ std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
     if (const toml::node* bn = root.node("bonding")) {
         if (!bn->is_table()) root.fail("bonding", "must be a table [bonding]");
         TableReader b(*bn->as_table(), "bonding", file);
-        if (b.has("gap_tolerance")) sc.bonds_installed += w.bond_touching_pairs(b.number("gap_tolerance", non_negative("m")));
+        if (b.has("gap_tolerance")) {
+            const real r_max = *std::max_element(w.particles.radius.begin(), w.particles.radius.end());
+            sc.bonds_installed += w.bond_touching_pairs(b.number("gap_tolerance", gap_tolerance(r_max)));
+        }
         if (const toml::node* pn = b.node("pairs")) {
             const toml::array* a = pn->as_array();
             if (!a) b.fail("pairs", "must be an array of particle index pairs [[i, j], ...]");
@@ -952,9 +958,9 @@ bool read_specimen(TableReader& root, World<D>& w, Scenario& sc,
         ps.constraint = fixed[k] ? Constraint::Fixed : Constraint::Free;
         w.add_particle(ps);
     }
-    real r_min = radii[0];
-    for (real x : radii) r_min = std::min(r_min, x);
-    const real tolerance = r.number("gap_tolerance", non_negative("m"), 0.01 * r_min);
+    real r_min = radii[0], r_max = radii[0];
+    for (real x : radii) r_min = std::min(r_min, x), r_max = std::max(r_max, x);
+    const real tolerance = r.number("gap_tolerance", gap_tolerance(r_max), 0.01 * r_min);
     const long bonds = w.bond_touching_pairs(tolerance);
     sc.bonds_installed += bonds;
     sc.specimen["material"] = w.materials[material].name;

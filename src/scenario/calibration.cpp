@@ -13,6 +13,7 @@
 #include <toml++/toml.h>
 
 #include "core/error.hpp"
+#include "io/input_file.hpp"
 #include "io/scenario_file.hpp"
 #include "scenario/builtin.hpp"
 #include "scenario/run.hpp"
@@ -90,11 +91,13 @@ void apply_includes(toml::table& root, const std::string& file, int depth) {
     root.erase("include");
     for (std::string path : paths) {
         if (!path.empty() && path[0] != '/') path = (fs::path(file).parent_path() / path).string();
-        std::ifstream in(path);
-        if (!in) throw InputError(file, "include", "cannot open '" + path + "'");
-        std::stringstream ss;
-        ss << in.rdbuf();
-        toml::table other = parse(ss.str(), path);
+        std::string text;
+        try {
+            text = read_input_file(path, "TOML file", kMaxTomlFileBytes);
+        } catch (const InputError& e) {
+            throw InputError(file, "include", "'" + path + "': " + e.reason());
+        }
+        toml::table other = parse(text, path);
         apply_includes(other, path, depth + 1);
         merge_scenario_tables(root, other);
     }
