@@ -17,7 +17,7 @@ std::uintmax_t run_memory_limit() {
     return std::min(cap, std::uintmax_t(pages) / 4 * 3 * std::uintmax_t(page_size));
 }
 
-std::uintmax_t bytes_per_particle(int dimension) { return dimension == 2 ? 1024 : 1536; }
+std::uintmax_t bytes_per_particle(int dimension) { return dimension == 2 ? 1024 : 2560; }
 
 long max_particles_in_memory(int dimension) { return long(run_memory_limit() / bytes_per_particle(dimension)); }
 

@@ -22,8 +22,8 @@ inline constexpr long kMaxSpecimenCount = 50'000'000;
 std::uintmax_t run_memory_limit();
 
 /// Upper estimate of a run's memory per particle [bytes], with its share of bonds and contacts: 1 KiB per
-/// disc, 1.5 KiB per sphere (measured: about 650 B per disc and 750 B per sphere in a loose packing, plus
-/// about 200 B per bond at 2 bonds per disc and 3 per sphere).
+/// disc, 2.5 KiB per sphere. Measured on lattices bonded at their highest coordination: 865 B per disc (1M
+/// discs, 3 bonds each) and 2.1 KiB per sphere (131k spheres, 5.8 bonds each).
 std::uintmax_t bytes_per_particle(int dimension);
 
 /// The most particles that fit in run_memory_limit().

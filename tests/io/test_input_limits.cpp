@@ -102,9 +102,9 @@ material = "rock"
 TEST(InputLimits, TheMemoryIsEstimatedBeforeAllocating) {
     EXPECT_GT(run_memory_limit(), std::uintmax_t(0));
     EXPECT_LE(run_memory_limit(), std::uintmax_t(32) << 30);
-    EXPECT_NO_THROW(check_run_memory(1e6, 3, "f.toml", "specimen.count"));  // 1.5 GB
+    EXPECT_NO_THROW(check_run_memory(1e5, 3, "f.toml", "specimen.count"));  // 256 MB
     const std::string what = error_of([] { check_run_memory(3e7, 3, "f.toml", "specimen.count"); });
-    EXPECT_EQ(what.rfind("f.toml: specimen.count: 3e+07 spheres would need about 46.1 GB of memory (1536 bytes each", 0), 0u)
+    EXPECT_EQ(what.rfind("f.toml: specimen.count: 3e+07 spheres would need about 76.8 GB of memory (2560 bytes each", 0), 0u)
         << what;
     EXPECT_EQ(max_particles_in_memory(2), long(run_memory_limit() / 1024));
 }
