@@ -29,7 +29,8 @@ std::ifstream open_input_file(const std::string& path, const std::string& what, 
     namespace fs = std::filesystem;
     std::error_code ec;
     const fs::file_status status = fs::status(path, ec);
-    if (fs::is_directory(status)) throw InputError(path, "", "is a folder, not a " + what);
+    if (fs::is_directory(status))
+        throw InputError(path, "", std::string("is a folder, not ") + (what.rfind("STL", 0) == 0 ? "an " : "a ") + what);
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path, "", "cannot open the " + what);
     if (fs::is_regular_file(status)) {

@@ -470,6 +470,7 @@ std::unique_ptr<Experiment<D>> read_experiment(TableReader& root, World<D>& w, c
             if (!path.empty() && path[0] != '/' && !root.file().empty())
                 path = (std::filesystem::path(root.file()).parent_path() / path).string();
             std::error_code ec;
+            if (std::filesystem::is_directory(path, ec)) s.fail("tool_file", "'" + path + "' is a folder, not an STL file");
             if (!std::filesystem::is_regular_file(path, ec)) s.fail("tool_file", "cannot open the STL file '" + path + "'");
             const real scale = s.number("tool_scale", Range{1e-9, 1e9, false, false, "m per file unit"}, 1.0);
             const Vec3 deg = s.vector<3>("tool_orientation_deg", Vec3{});

@@ -202,6 +202,6 @@ TEST(Stl, CoordinatesBeyondTheLimitAndTruncatedFilesAreRefused) {
         read_stl(folder.string());
         ADD_FAILURE() << "no error";
     } catch (const InputError& e) {
-        EXPECT_EQ(e.reason(), "is a folder, not a STL file");
+        EXPECT_EQ(e.reason(), "is a folder, not an STL file");
     }
 }
