@@ -40,6 +40,26 @@ std::ifstream open_input_file(const std::string& path, const std::string& what, 
     return in;
 }
 
+LineReader::LineReader(const std::string& path, const std::string& what, std::uintmax_t limit, std::size_t max_line)
+    : path_(path), what_(what), limit_(limit), in_(open_input_file(path, what, limit)), buffer_(max_line + 1, '\0') {}
+
+bool LineReader::next(std::string& line) {
+    in_.getline(buffer_.data(), std::streamsize(buffer_.size()));
+    const std::size_t got = std::size_t(in_.gcount());  // with the '\n' taken, unless at the end of the file
+    if (got == 0 && in_.eof()) {
+        if (in_.bad()) throw InputError(path_, "", "cannot be read (an error reading the " + what_ + ")");
+        return false;
+    }
+    ++line_number_;
+    if (in_.fail())
+        throw InputError(path_, "", fmt::format("line {} is longer than {} (not a {}?)", line_number_,
+                                                byte_size_text(buffer_.size() - 1), what_), int(line_number_));
+    if ((bytes_ += got) > limit_) too_large(path_, what_, limit_);
+    line.assign(buffer_.data(), in_.eof() ? got : got - 1);
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    return true;
+}
+
 std::string read_input_file(const std::string& path, const std::string& what, std::uintmax_t limit) {
     std::ifstream in = open_input_file(path, what, limit);
     std::string data;

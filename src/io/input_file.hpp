@@ -28,4 +28,22 @@ std::ifstream open_input_file(const std::string& path, const std::string& what, 
 /// device, a pipe) once it has given more than `limit` bytes.
 std::string read_input_file(const std::string& path, const std::string& what, std::uintmax_t limit);
 
+/// Reads a text file (opened by open_input_file) line by line, each line at most `max_line` bytes and `limit`
+/// bytes in all, so that a binary file or a device is refused at its first long line.
+class LineReader {
+public:
+    LineReader(const std::string& path, const std::string& what, std::uintmax_t limit, std::size_t max_line);
+    /// The next line, less its line end ("\n", "\r\n"); false at the end of the file. Throws InputError(path,
+    /// "", ..., line number) for a line over the limit.
+    bool next(std::string& line);
+    long line_number() const { return line_number_; }
+
+private:
+    std::string path_, what_;
+    std::uintmax_t limit_, bytes_ = 0;
+    std::ifstream in_;
+    std::string buffer_;
+    long line_number_ = 0;
+};
+
 }  // namespace rockdem

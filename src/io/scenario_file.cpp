@@ -789,31 +789,19 @@ bool read_specimen(TableReader& root, World<D>& w, Scenario& sc,
         std::string path = r.string("file");
         if (!path.empty() && path[0] != '/' && !root.file().empty())
             path = (std::filesystem::path(root.file()).parent_path() / path).string();
-        std::ifstream in;
+        std::optional<LineReader> csv;
         try {
-            in = open_input_file(path, "CSV file", kMaxCsvFileBytes);
+            csv.emplace(path, "CSV file", kMaxCsvFileBytes, kMaxCsvRowBytes);
         } catch (const InputError& e) {
             r.fail("file", "'" + path + "': " + e.reason());
         }
-        // Rows are read into a buffer of bounded size: a device or a binary file cannot exhaust the memory.
-        std::string buffer(kMaxCsvRowBytes + 1, '\0'), line;
-        std::uintmax_t bytes = 0;
+        std::string line;
         long row = 0;
         auto next_row = [&]() {
-            in.getline(buffer.data(), std::streamsize(buffer.size()));
-            const std::size_t got = std::size_t(in.gcount());
-            if (got == 0 && in.eof()) return false;
-            ++row;
-            if (in.fail() && !in.eof())
-                throw InputError(path, "", fmt::format("row {} is longer than {} (not a CSV text file?)", row,
-                                                       byte_size_text(kMaxCsvRowBytes)), int(row));
-            if ((bytes += got) > kMaxCsvFileBytes)
-                throw InputError(path, "", fmt::format("is larger than the limit of {} for a CSV file (a device or an endless "
-                                                       "file?)", byte_size_text(kMaxCsvFileBytes)));
-            line.assign(buffer.data(), in.eof() ? got : got - 1);  // less the '\n' taken
-            in.clear(in.rdstate() & std::ios::eofbit);
-            while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
-            return true;
+            const bool more = csv->next(line);
+            row = csv->line_number();
+            while (!line.empty() && line.back() == ' ') line.pop_back();
+            return more;
         };
         auto trimmed = [](std::string c) {
             while (!c.empty() && (c.back() == '\r' || c.back() == ' ')) c.pop_back();
@@ -887,7 +875,6 @@ bool read_specimen(TableReader& root, World<D>& w, Scenario& sc,
             }
             materials_of.push_back(m);
         }
-        if (in.bad()) throw InputError(path, "", "cannot be read (an error reading the CSV file)");
         if (positions.empty()) r.fail("file", path + " lists no particles");
         if (const auto same = coincident_pair(positions))
             throw InputError(path, "", fmt::format("rows {} and {} place two particles at the same position ({}): "
