@@ -18,9 +18,12 @@ std::string byte_size_text(std::uintmax_t bytes) {
 
 namespace {
 
+/// "a CSV file", "an STL file".
+std::string a(const std::string& what) { return (what.rfind("STL", 0) == 0 ? "an " : "a ") + what; }
+
 [[noreturn]] void too_large(const std::string& path, const std::string& what, std::uintmax_t limit) {
-    throw InputError(path, "", fmt::format("is larger than the limit of {} for a {} (a device or an endless file?)",
-                                           byte_size_text(limit), what));
+    throw InputError(path, "", fmt::format("is larger than the limit of {} for {} (a device or an endless file?)",
+                                           byte_size_text(limit), a(what)));
 }
 
 }  // namespace
@@ -30,7 +33,7 @@ std::ifstream open_input_file(const std::string& path, const std::string& what, 
     std::error_code ec;
     const fs::file_status status = fs::status(path, ec);
     if (fs::is_directory(status))
-        throw InputError(path, "", std::string("is a folder, not ") + (what.rfind("STL", 0) == 0 ? "an " : "a ") + what);
+        throw InputError(path, "", "is a folder, not " + a(what));
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path, "", "cannot open the " + what);
     if (fs::is_regular_file(status)) {
@@ -52,8 +55,8 @@ bool LineReader::next(std::string& line) {
     }
     ++line_number_;
     if (in_.fail())
-        throw InputError(path_, "", fmt::format("line {} is longer than {} (not a {}?)", line_number_,
-                                                byte_size_text(buffer_.size() - 1), what_), int(line_number_));
+        throw InputError(path_, "", fmt::format("line {} is longer than {} (not {}?)", line_number_,
+                                                byte_size_text(buffer_.size() - 1), a(what_)), int(line_number_));
     if ((bytes_ += got) > limit_) too_large(path_, what_, limit_);
     line.assign(buffer_.data(), in_.eof() ? got : got - 1);
     if (!line.empty() && line.back() == '\r') line.pop_back();

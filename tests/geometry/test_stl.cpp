@@ -204,4 +204,11 @@ TEST(Stl, CoordinatesBeyondTheLimitAndTruncatedFilesAreRefused) {
     } catch (const InputError& e) {
         EXPECT_EQ(e.reason(), "is a folder, not an STL file");
     }
+    // An endless file is read up to the limit only.
+    try {
+        read_stl("/dev/zero");
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.reason(), "is larger than the limit of 256 MiB for an STL file (a device or an endless file?)");
+    }
 }

@@ -6,6 +6,9 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <thread>
+
+#include <sys/stat.h>
 
 #include "core/error.hpp"
 #include "core/limits.hpp"
@@ -57,6 +60,37 @@ TEST(InputLimits, AnEndlessScenarioIsRefusedAtTheSizeLimit) {
     EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 10.0);
     EXPECT_EQ(byte_size_text(kMaxTomlFileBytes), "64 MiB");
     EXPECT_EQ(byte_size_text(kMaxCsvFileBytes), "4 GiB");
+}
+
+TEST(InputLimits, ALineReaderStopsAtItsLimits) {
+    const std::string path = temp_path("lines.csv");
+    std::ofstream(path) << "x,y,radius\r\n" << std::string(40, '1') << "\n" << std::string(41, '2') << "\n" << std::string(30, '3');
+    std::string line;
+    LineReader lines(path, "CSV file", 1000, 40);
+    ASSERT_TRUE(lines.next(line));
+    EXPECT_EQ(line, "x,y,radius");
+    ASSERT_TRUE(lines.next(line));
+    EXPECT_EQ(line, std::string(40, '1'));
+    EXPECT_EQ(error_of([&] { lines.next(line); }), path + ":3: line 3 is longer than 40 bytes (not a CSV file?)");
+    // A regular file over the limit is refused at once; a pipe (whose size is not known) once it has given more.
+    EXPECT_EQ(error_of([&] { LineReader too_big(path, "CSV file", 60, 100); }),
+              path + ": is larger than the limit of 60 bytes for a CSV file (a device or an endless file?)");
+    const std::string fifo = temp_path("lines.fifo");
+    std::filesystem::remove(fifo);
+    ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+    std::thread writer([&] { std::ofstream(fifo) << std::ifstream(path).rdbuf(); });
+    {
+        LineReader piped(fifo, "CSV file", 60, 100);
+        ASSERT_TRUE(piped.next(line) && piped.next(line));
+        EXPECT_EQ(error_of([&] { piped.next(line); }),
+                  fifo + ": is larger than the limit of 60 bytes for a CSV file (a device or an endless file?)");
+        // Read to the end, so that the writer never meets a closed pipe.
+        for (bool more = true; more;) try {
+                more = piped.next(line);
+            } catch (const InputError&) {
+            }
+    }
+    writer.join();
 }
 
 TEST(InputLimits, ACsvThatStartsWithAByteOrderMarkIsRead) {
