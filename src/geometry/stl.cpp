@@ -78,12 +78,13 @@ TriangleMesh read_ascii(const std::string& path, const std::string& data, real s
     TriangleMesh m;
     std::array<Vec3, 3> tri{};
     int vertex = 0;
-    bool in_loop = false, ended = false;
+    bool in_loop = false, ended = false;  // ended: the last solid was closed by 'endsolid'
     while (in >> word) {
-        if (ended) throw InputError(path, "", fmt::format("'{}' after 'endsolid': one solid per file", word));
-        if (word == "endsolid") {
-            ended = true;
+        if (word == "solid" || word == "endsolid") {  // a file may hold several solids, each closed
+            ended = word == "endsolid";
             std::getline(in, word);  // the solid's name
+        } else if (ended) {
+            throw InputError(path, "", fmt::format("'{}' after 'endsolid', outside a solid", word));
         } else if (word == "outer") {
             if (!(in >> word) || word != "loop")
                 throw InputError(path, "", fmt::format("facet {}: 'outer' is not followed by 'loop'", m.triangles.size()));

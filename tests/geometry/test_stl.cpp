@@ -194,7 +194,9 @@ TEST(Stl, CoordinatesBeyondTheLimitAndTruncatedFilesAreRefused) {
     std::string cut = kTetra;
     cut.resize(cut.find("facet normal 0 -1 0"));
     EXPECT_TRUE(has(error_of(cut), "the file ends after 1 facets without 'endsolid' (truncated?)")) << error_of(cut);
-    EXPECT_TRUE(has(error_of(std::string(kTetra) + "facet\n"), "'facet' after 'endsolid'"));
+    EXPECT_TRUE(has(error_of(std::string(kTetra) + "facet\n"), "'facet' after 'endsolid', outside a solid"));
+    EXPECT_EQ(read_stl(temp_file("two_solids.stl", std::string(kTetra) + kTetra)).triangles.size(), 4u);
+    EXPECT_TRUE(has(error_of(std::string(kTetra) + cut), "the file ends after 3 facets without 'endsolid'"));
     // A folder.
     const auto folder = std::filesystem::temp_directory_path() / "rockdem_test_stl_folder";
     std::filesystem::create_directories(folder);
