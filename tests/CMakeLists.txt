@@ -13,6 +13,7 @@ add_executable(rockdem_tests
   engine/test_damping.cpp             # P14, P15
   engine/test_determinism.cpp         # bitwise identical for any thread count
   engine/test_mesh_contact.cpp        # spheres on triangle meshes: shared edges and vertices
+  engine/test_bond_pairs.cpp          # explicit bonds in one merge: the contact list of bonding one by one
   engine/test_renumbering.cpp         # space-filling-curve renumbering is a relabelling
   engine/test_simd_lanes.cpp          # the 3D pair loop in SIMD lanes gives the scalar bits
   contact/test_bond_breakage.cpp      # P8, P9

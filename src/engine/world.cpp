@@ -163,17 +163,36 @@ long World<D>::bond_touching_pairs(real gap_tolerance) {
     std::vector<std::pair<Index, Index>> pairs;
     CellGrid<D> grid;
     grid.find_pairs(particles.position, particles.radius, gap_tolerance, pairs);
-    // The grid's pairs come sorted by (i, j), like the contact list: merge them into it in one pass, doing
-    // for each what add_bond does (add_bond copies the whole list per new bond: quadratic in the bonds).
-    ContactList<D> merged;
-    std::size_t k = 0;
-    long made = 0;
-    auto before = [](Index i1, Index j1, Index i2, Index j2) { return i1 < i2 || (i1 == i2 && j1 < j2); };
+    // The grid's pairs come sorted by (i, j), like the contact list: keep the bondable ones, in that order.
+    std::size_t kept = 0;
     for (auto [a, b] : pairs) {
         const ContactParams& p = interactions.get(particles.material[a], particles.material[b]);
         if (!p.defined || (p.bond_tensile_strength <= 0 && p.bond_shear_strength <= 0)) continue;
         const real gap = norm(particles.position[b] - particles.position[a]) - particles.radius[a] - particles.radius[b];
         if (gap > gap_tolerance) continue;
+        pairs[kept++] = {a, b};
+    }
+    pairs.resize(kept);
+    return bond_pairs(pairs);
+}
+
+template <int D>
+long World<D>::bond_pairs(const std::vector<std::pair<Index, Index>>& sorted_pairs) {
+    const Index n = particles.size();
+    for (std::size_t q = 0; q < sorted_pairs.size(); ++q) {
+        const auto [a, b] = sorted_pairs[q];
+        if (a < 0 || a >= b || b >= n)
+            throw InputError("", "bonds", fmt::format("cannot bond particles {} and {} (pairs need 0 <= i < j <= {})", a, b, n - 1));
+        if (q > 0 && !(sorted_pairs[q - 1] < sorted_pairs[q]))
+            throw InputError("", "bonds", fmt::format("the pairs must be sorted by (i, j) and distinct: [{}, {}] follows [{}, {}]",
+                                                      a, b, sorted_pairs[q - 1].first, sorted_pairs[q - 1].second));
+    }
+    if (sorted_pairs.empty()) return 0;
+    // Merge the pairs into the contact list (sorted by (i, j) too) in one pass.
+    ContactList<D> merged;
+    std::size_t k = 0;
+    auto before = [](Index i1, Index j1, Index i2, Index j2) { return i1 < i2 || (i1 == i2 && j1 < j2); };
+    for (auto [a, b] : sorted_pairs) {
         while (k < contacts.size() && before(contacts.i[k], contacts.j[k], a, b)) merged.push_back_copy(contacts, k++);
         if (k < contacts.size() && contacts.i[k] == a && contacts.j[k] == b) {
             merged.push_back_copy(contacts, k++);
@@ -184,13 +203,11 @@ long World<D>::bond_touching_pairs(real gap_tolerance) {
         }
         merged.bond_length.back() = norm(particles.position[b] - particles.position[a]);
         merged.shear_displacement.back() = Tangential<D>{};
-        ++made;
     }
-    if (made == 0) return 0;
     while (k < contacts.size()) merged.push_back_copy(contacts, k++);
     contacts = std::move(merged);
     prepared_ = false;
-    return made;
+    return long(sorted_pairs.size());
 }
 
 template <int D>
@@ -227,24 +244,7 @@ template <int D>
 void World<D>::add_bond(Index a, Index b) {
     if (a == b || a < 0 || b < 0 || a >= particles.size() || b >= particles.size())
         throw InputError("", "bonds", fmt::format("cannot bond particles {} and {}", a, b));
-    if (a > b) std::swap(a, b);
-    // Keep the list sorted by (i, j): insert in place (bonding happens before the run, not in the step).
-    std::size_t k = 0;
-    while (k < contacts.size() && (contacts.i[k] < a || (contacts.i[k] == a && contacts.j[k] < b))) ++k;
-    if (k < contacts.size() && contacts.i[k] == a && contacts.j[k] == b) {
-        contacts.state[k] |= kBonded | kFresh;
-    } else {
-        ContactList<D> merged;
-        for (std::size_t q = 0; q < k; ++q) merged.push_back_copy(contacts, q);
-        merged.push_back(a, b, interactions.pair_index(particles.material[a], particles.material[b]));
-        merged.state.back() = kBonded | kFresh;
-        for (std::size_t q = k; q < contacts.size(); ++q) merged.push_back_copy(contacts, q);
-        contacts = std::move(merged);
-        k = std::min(k, contacts.size() - 1);
-    }
-    contacts.bond_length[k] = norm(particles.position[b] - particles.position[a]);
-    contacts.shear_displacement[k] = Tangential<D>{};
-    prepared_ = false;
+    bond_pairs({{std::min(a, b), std::max(a, b)}});
 }
 
 // ======================================================================================================

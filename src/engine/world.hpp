@@ -98,7 +98,12 @@ public:
     /// compression positive [Pa] (2D: forces per metre over an area V in m^2). V: the specimen's area or volume.
     /// The residual stress of a freshly bonded specimen (zero when every overlapping pair is bonded).
     real pair_mean_stress(real volume) const;
-    /// Bond one pair explicitly (stress-free at the current positions).
+    /// Bond these pairs explicitly, whatever their gap or material pair, each stress-free (d0 = current
+    /// distance); a pair already in the contact list keeps its slot and becomes bonded. The pairs must be
+    /// sorted by (i, j), with i < j < particle count and no pair twice (checked): one merge with the contact
+    /// list, O(pairs + contacts). Returns the number of pairs bonded.
+    long bond_pairs(const std::vector<std::pair<Index, Index>>& sorted_pairs);
+    /// Bond one pair explicitly (stress-free at the current positions): bond_pairs of one pair, in either order.
     void add_bond(Index i, Index j);
 
     // ---- running ------------------------------------------------------------------------------------

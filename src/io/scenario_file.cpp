@@ -1,6 +1,7 @@
 #include "io/scenario_file.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -448,6 +449,113 @@ std::unique_ptr<Experiment<D>> read_experiment(TableReader& root, World<D>& w, c
     return e;
 }
 
+/// A file a scenario names: a relative path is taken from the scenario file's folder.
+std::string beside_scenario(const std::string& scenario_file, std::string path) {
+    if (!path.empty() && path[0] != '/' && !scenario_file.empty())
+        path = (std::filesystem::path(scenario_file).parent_path() / path).string();
+    return path;
+}
+
+/// A CSV cell without the spaces around it (and the '\r' of a Windows line end).
+std::string trimmed(std::string c) {
+    while (!c.empty() && (c.back() == '\r' || c.back() == ' ')) c.pop_back();
+    while (!c.empty() && c.front() == ' ') c.erase(c.begin());
+    return c;
+}
+
+/// A CSV header's column names, trimmed, each cut at its first space ("x [m]" -> "x").
+std::vector<std::string> csv_columns(const std::string& line) {
+    std::vector<std::string> columns;
+    std::stringstream hs(line);
+    std::string c;
+    while (std::getline(hs, c, ',')) {
+        c = trimmed(c);
+        columns.push_back(c.substr(0, c.find(' ')));
+    }
+    return columns;
+}
+
+/// A CSV row's cells, as written.
+std::vector<std::string> csv_cells(const std::string& line) {
+    std::vector<std::string> cells;
+    std::stringstream ls(line);
+    std::string c;
+    while (std::getline(ls, c, ',')) cells.push_back(c);
+    return cells;
+}
+
+/// One bond of [bonding] pairs or pairs_file: its two particles' input numbers (i < j) and where it is listed
+/// (the entry's line in the scenario, or the row of the file).
+struct ListedBond {
+    Index i, j;
+    long where;
+};
+
+/// [bonding] pairs = [[i, j], ...] or pairs_file = "bonds.csv" (columns i,j): the bonds listed, each two
+/// different particles of the n, none listed twice (either way round), sorted by (i, j) for World::bond_pairs.
+std::vector<std::pair<Index, Index>> read_bond_list(TableReader& b, Index n) {
+    std::vector<ListedBond> listed;
+    // A bond's place is a line: the entry's in the scenario, or the row's in the file.
+    std::string file = b.file(), key = b.key_path("pairs"), place = "line";
+    auto add = [&](long i, long j, long where) {
+        if (i < 0 || j < 0 || i >= n || j >= n || i == j)
+            throw InputError(file, key, fmt::format("{}[{}, {}]: indices must be distinct and in [0, {}]",
+                                                    place == "row" ? fmt::format("row {}: ", where) : "", i, j, n - 1), int(where));
+        listed.push_back({Index(std::min(i, j)), Index(std::max(i, j)), where});
+    };
+    if (b.has("pairs") && b.has("pairs_file")) b.fail("pairs_file", "give only one of bonding.pairs and bonding.pairs_file");
+    if (const toml::node* pn = b.node("pairs")) {
+        const toml::array* a = pn->as_array();
+        if (!a) b.fail("pairs", "must be an array of particle index pairs [[i, j], ...]");
+        for (auto& e : *a) {
+            const toml::array* q = e.as_array();
+            if (!q || q->size() != 2 || !(*q)[0].is_integer() || !(*q)[1].is_integer())
+                throw InputError(file, key, "each entry is a pair of particle indices [i, j]", line_of(e));
+            add(long(*(*q)[0].value<int64_t>()), long(*(*q)[1].value<int64_t>()), line_of(e));
+        }
+    } else if (b.has("pairs_file")) {
+        file = beside_scenario(b.file(), b.string("pairs_file"));
+        key = b.key_path("pairs_file"), place = "row";
+        std::error_code ec;
+        if (!std::filesystem::is_regular_file(file, ec)) b.fail("pairs_file", "cannot open the bond file '" + file + "'");
+        std::ifstream in(file);
+        std::string line;
+        std::getline(in, line);
+        const std::vector<std::string> columns = csv_columns(line);
+        const auto ci = std::find(columns.begin(), columns.end(), "i"), cj = std::find(columns.begin(), columns.end(), "j");
+        if (ci == columns.end() || cj == columns.end()) b.fail("pairs_file", "'" + file + "': the header needs columns i,j");
+        long row = 1;
+        while (std::getline(in, line)) {
+            ++row;
+            if (line.empty() || line == "\r") continue;
+            const std::vector<std::string> cells = csv_cells(line);
+            if (cells.size() != columns.size())
+                throw InputError(file, key, fmt::format("row {}: {} values, the header has {} columns", row, cells.size(), columns.size()), int(row));
+            auto index = [&](auto column) {
+                const std::string c = trimmed(cells[std::size_t(column - columns.begin())]);
+                long v = 0;
+                const auto [end, err] = std::from_chars(c.data(), c.data() + c.size(), v);
+                if (c.empty() || err != std::errc() || end != c.data() + c.size())
+                    throw InputError(file, key, fmt::format("row {}: '{}' is not a particle number (an integer in [0, {}])", row, c, n - 1), int(row));
+                return v;
+            };
+            add(index(ci), index(cj), row);
+        }
+        if (listed.empty()) b.fail("pairs_file", "'" + file + "' lists no pairs");
+    }
+    std::sort(listed.begin(), listed.end(), [](const ListedBond& x, const ListedBond& y) { return std::tie(x.i, x.j) < std::tie(y.i, y.j); });
+    std::vector<std::pair<Index, Index>> pairs(listed.size());
+    for (std::size_t k = 0; k < listed.size(); ++k) {
+        if (k > 0 && listed[k].i == listed[k - 1].i && listed[k].j == listed[k - 1].j) {
+            const long first = std::min(listed[k].where, listed[k - 1].where), second = std::max(listed[k].where, listed[k - 1].where);
+            throw InputError(file, key, fmt::format("{}s {} and {} list the same pair [{}, {}] (a bond is listed once, in either order)",
+                                                    place, first, second, listed[k].i, listed[k].j), int(second));
+        }
+        pairs[k] = {listed[k].i, listed[k].j};
+    }
+    return pairs;
+}
+
 template <int D>
 std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
     auto world = std::make_unique<World<D>>();
@@ -646,20 +754,7 @@ std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
         if (!bn->is_table()) root.fail("bonding", "must be a table [bonding]");
         TableReader b(*bn->as_table(), "bonding", file);
         if (b.has("gap_tolerance")) sc.bonds_installed += w.bond_touching_pairs(b.number("gap_tolerance", non_negative("m")));
-        if (const toml::node* pn = b.node("pairs")) {
-            const toml::array* a = pn->as_array();
-            if (!a) b.fail("pairs", "must be an array of particle index pairs [[i, j], ...]");
-            for (auto& e : *a) {
-                const toml::array* q = e.as_array();
-                if (!q || q->size() != 2 || !(*q)[0].is_integer() || !(*q)[1].is_integer())
-                    b.fail("pairs", "each entry is a pair of particle indices [i, j]");
-                const long i = long(*(*q)[0].value<int64_t>()), j = long(*(*q)[1].value<int64_t>());
-                if (i < 0 || j < 0 || i >= w.particles.size() || j >= w.particles.size() || i == j)
-                    b.fail("pairs", fmt::format("[{}, {}]: indices must be distinct and in [0, {}]", i, j, w.particles.size() - 1));
-                w.add_bond(Index(i), Index(j));
-                ++sc.bonds_installed;
-            }
-        }
+        if (b.has("pairs") || b.has("pairs_file")) sc.bonds_installed += w.bond_pairs(read_bond_list(b, w.particles.size()));
         // Heterogeneous bond strengths (off by default): applied to every bond made so far.
         const std::string distribution = b.choice("strength_distribution", {"none", "weibull", "normal"}, "none");
         if (distribution != "none") {
@@ -722,16 +817,7 @@ bool read_specimen(TableReader& root, World<D>& w, Scenario& sc,
         if (!in) r.fail("file", "cannot open the specimen file '" + path + "'");
         std::string line;
         std::getline(in, line);
-        std::vector<std::string> columns;
-        {
-            std::stringstream hs(line);
-            std::string c;
-            while (std::getline(hs, c, ',')) {
-                while (!c.empty() && (c.back() == '\r' || c.back() == ' ')) c.pop_back();
-                while (!c.empty() && c.front() == ' ') c.erase(c.begin());
-                columns.push_back(c.substr(0, c.find(' ')));  // "x [m]" -> "x"
-            }
-        }
+        const std::vector<std::string> columns = csv_columns(line);
         auto column = [&](const std::string& name) {
             for (std::size_t k = 0; k < columns.size(); ++k)
                 if (columns[k] == name) return int(k);
@@ -748,10 +834,7 @@ bool read_specimen(TableReader& root, World<D>& w, Scenario& sc,
         while (std::getline(in, line)) {
             ++row;
             if (line.empty() || line == "\r") continue;
-            std::vector<std::string> cells;
-            std::stringstream ls(line);
-            std::string c;
-            while (std::getline(ls, c, ',')) cells.push_back(c);
+            const std::vector<std::string> cells = csv_cells(line);
             auto value = [&](int col) {
                 if (col < 0 || col >= int(cells.size()))
                     throw InputError(path, "", fmt::format("row {}: missing column {}", row, col >= 0 ? columns[std::size_t(col)] : ""), int(row));

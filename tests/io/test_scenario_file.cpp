@@ -262,6 +262,89 @@ weibull_modulus = 3
     EXPECT_GT(different, 100) << "the test needs spread strengths";
 }
 
+// [bonding] pairs_file (columns i,j; a path relative to the scenario file) bonds what the same pairs inline
+// bond: the same contact list, bit for bit, whatever the order the pairs are listed in and either way round.
+TEST(ScenarioFile, BondPairsFileBondsWhatTheSamePairsInlineBond) {
+    const std::filesystem::path dir = std::filesystem::path(testing::TempDir()) / "rockdem_pairs_file";
+    std::filesystem::create_directories(dir);
+    {
+        std::ofstream out(dir / "grid.csv");
+        out << "x,y,radius\n";
+        for (int c = 5; c >= 0; --c)
+            for (int r = 9; r >= 0; --r) out << fmt::format("{:.17g},{:.17g},0.00099\n", 0.002 * c, 0.002 * r);
+    }
+    // Neighbours down the file's columns and across them, and pairs far apart (0-59: opposite corners).
+    std::vector<std::pair<int, int>> pairs;
+    for (int k = 0; k + 1 < 60; k += 3) pairs.push_back({k, k + 1});
+    for (int k = 0; k + 10 < 60; k += 7) pairs.push_back({k + 10, k});
+    pairs.push_back({59, 0});
+    {
+        std::ofstream out(dir / "bonds.csv");
+        out << "i, j\n";
+        for (std::size_t k = pairs.size(); k-- > 0;) {
+            if (k % 2) out << fmt::format("{},{}\n", pairs[k].first, pairs[k].second);
+            else out << fmt::format(" {} , {}\r\n", pairs[k].first, pairs[k].second);  // spaces, a Windows line end
+            if (k == 5) out << "\n";
+        }
+    }
+    std::string inline_pairs;
+    for (auto [i, j] : pairs) inline_pairs += fmt::format("{}[{}, {}]", inline_pairs.empty() ? "" : ", ", std::min(i, j), std::max(i, j));
+    const std::string head = kValid2D.substr(0, kValid2D.find("[[particles]]")) +
+                             "[specimen]\nmaterial = \"rock\"\nfile = \"grid.csv\"\ngap_tolerance = 0\n\n[bonding]\n";
+    std::ofstream(dir / "inline.toml") << head << "pairs = [" << inline_pairs << "]\n";
+    std::ofstream(dir / "file.toml") << head << "pairs_file = \"bonds.csv\"\n";
+    Scenario a = load_scenario_file((dir / "inline.toml").string()), b = load_scenario_file((dir / "file.toml").string());
+    EXPECT_EQ(a.bonds_installed, long(pairs.size()));
+    EXPECT_EQ(b.bonds_installed, long(pairs.size()));
+    const auto &ca = std::get<std::unique_ptr<World<2>>>(a.world)->contacts, &cb = std::get<std::unique_ptr<World<2>>>(b.world)->contacts;
+    EXPECT_EQ(std::get<std::unique_ptr<World<2>>>(b.world)->intact_bond_count(), long(pairs.size()));
+    EXPECT_EQ(ca.i, cb.i);
+    EXPECT_EQ(ca.j, cb.j);
+    EXPECT_EQ(ca.pair, cb.pair);
+    EXPECT_EQ(ca.state, cb.state);
+    EXPECT_EQ(ca.bond_length, cb.bond_length);
+    EXPECT_EQ(b.inputs.value("bonding.pairs_file", ""), "bonds.csv");
+}
+
+// A bad bond list is refused, naming the file, the key and the line or row: a particle out of range or bonded to
+// itself, a pair listed twice (either way round), a row that is not two particle numbers; the two keys together.
+TEST(ScenarioFile, BondPairsRefusedNamingTheLineOrRow) {
+    const std::string text = kValid2D + "\n[bonding]\npairs = [[0, 1],\n         [1, 0]]\n";
+    expect_input_error(text, "bonding.pairs", {fmt::format("bad.toml:{}: bonding.pairs: lines {} and {} list the same pair [0, 1]",
+                                                           line_of(text, "[1, 0]"), line_of(text, "[0, 1]"), line_of(text, "[1, 0]"))});
+    expect_input_error(kValid2D + "\n[bonding]\npairs = [[1, 1]]\n", "bonding.pairs", {"[1, 1]: indices must be distinct and in [0, 1]"});
+    expect_input_error(kValid2D + "\n[bonding]\npairs = [[0, 1.5]]\n", "bonding.pairs", {"each entry is a pair of particle indices [i, j]"});
+    expect_input_error(kValid2D + "\n[bonding]\npairs = [[0, 1]]\npairs_file = \"b.csv\"\n", "bonding.pairs_file",
+                       {"give only one of bonding.pairs and bonding.pairs_file"});
+
+    const std::string path = (std::filesystem::path(testing::TempDir()) / "rockdem_bad_bonds.csv").string();
+    // A row's fault is reported at the row of the bond file; the file's as a whole at the key in the scenario.
+    const std::string with_file = kValid2D + "\n[bonding]\npairs_file = \"" + path + "\"\n";
+    auto refused = [&](const std::string& csv, const std::string& part, int row) {
+        std::ofstream(path) << csv;
+        try {
+            read_scenario(with_file, "bad.toml");
+            ADD_FAILURE() << "accepted: " << csv;
+        } catch (const InputError& e) {
+            EXPECT_EQ(e.key(), "bonding.pairs_file") << e.what();
+            EXPECT_EQ(e.file(), row > 0 ? path : "bad.toml") << e.what();
+            EXPECT_EQ(e.line(), row > 0 ? row : line_of(with_file, "pairs_file")) << e.what();
+            EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << "'" << part << "' in: " << e.what();
+        }
+    };
+    refused("i,j\n0,1\n0,2\n", "row 3: [0, 2]: indices must be distinct and in [0, 1]", 3);
+    refused("i,j\n1,1\n", "row 2: [1, 1]: indices must be distinct and in [0, 1]", 2);
+    refused("i,j\n0,1\n\n1,0\n", "rows 2 and 4 list the same pair [0, 1]", 4);
+    refused("i,j\n0,1x\n", "row 2: '1x' is not a particle number (an integer in [0, 1])", 2);
+    refused("i,j\n,1\n", "row 2: '' is not a particle number", 2);
+    refused("i,j\n0,1,2\n", "row 2: 3 values, the header has 2 columns", 2);
+    refused("i,j\n0\n", "row 2: 1 values, the header has 2 columns", 2);
+    refused("a,b\n0,1\n", "the header needs columns i,j", 0);
+    refused("i,j\n", "lists no pairs", 0);
+    expect_input_error(kValid2D + "\n[bonding]\npairs_file = \"no_such_bonds.csv\"\n", "bonding.pairs_file",
+                       {"cannot open the bond file 'runs/no_such_bonds.csv'"}, {}, "runs/bad.toml");
+}
+
 // ---- bad input: each names file, key and reason ------------------------------------------------------
 
 TEST(ScenarioFile, NegativeRadius) {
