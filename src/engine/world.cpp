@@ -190,6 +190,7 @@ long World<D>::bond_pairs(const std::vector<std::pair<Index, Index>>& sorted_pai
     if (sorted_pairs.empty()) return 0;
     // Merge the pairs into the contact list (sorted by (i, j) too) in one pass.
     ContactList<D> merged;
+    merged.reserve(contacts.size() + sorted_pairs.size());
     std::size_t k = 0;
     auto before = [](Index i1, Index j1, Index i2, Index j2) { return i1 < i2 || (i1 == i2 && j1 < j2); };
     for (auto [a, b] : sorted_pairs) {

@@ -73,6 +73,10 @@ struct ContactList {
         i.resize(n), j.resize(n), pair.resize(n), state.resize(n), bond_length.resize(n), bond_strength_factor.resize(n, 1.0f);
         shear_displacement.resize(n), normal_force.resize(n), load.resize(n);
     }
+    void reserve(std::size_t n) {
+        i.reserve(n), j.reserve(n), pair.reserve(n), state.reserve(n), bond_length.reserve(n), bond_strength_factor.reserve(n);
+        shear_displacement.reserve(n), normal_force.reserve(n), load.reserve(n);
+    }
     /// Slot k carries nothing this step (apart and unbonded, or yielded): no force, no torque, and
     /// its tangential spring and touching/fresh bits are cleared (the bond bit is kept as it is).
     void separate(std::size_t k) {
