@@ -5,11 +5,12 @@ See docs/performance.md ("Loading explicit bonds").
   python3 bench/bond_loading.py lattice BIN [--edge 100]
       1M spheres (an edge^3 cubic lattice, r = 0.999 mm, 2 mm apart) from CSV with their 2.97M nearest-neighbour
       bonds in a pairs file; and the same specimen without bonds.
-  python3 bench/bond_loading.py scaling BIN [--old OLD_BIN] [--counts 23000,46000,92000,183968]
+  python3 bench/bond_loading.py scaling BIN [--old OLD_BIN [--old-max 92000]] [--counts 23000,46000,92000,183968]
       The ~96k-disc specimen of bench/peers (A96k) with the first N of its ~184k bonds, inline (`pairs`,
       BIN and OLD_BIN) and as a file (`pairs_file`, BIN only); and without bonds.
 
-Each run: `BIN run SCENARIO --threads 1 --quiet` under GNU time (elapsed s, max RSS). The specimen's own bonding
+Each run: `BIN run SCENARIO --threads 1 --quiet` under GNU time (elapsed and CPU s, max RSS); the whole
+process, so the load time of the bonds is the difference from the same run without them. The specimen's own bonding
 makes none (gap_tolerance = 0; the lattice's spheres are 2 um apart, A96k's discs shrunk by 5%), so every bond
 is an explicit pair, as in a specimen imported with another code's bond list. The data is generated in build/bench_bonds (ROCKDEM_BONDS_WORK=DIR), never in git.
 """
@@ -65,16 +66,17 @@ def write_pairs_file(path, pairs):
 def run(bin_path, toml, label):
     out = toml.with_suffix("")
     out = out.parent / (out.name + "_" + label + "_out")
-    t = subprocess.run(["/usr/bin/time", "-f", "%e %M", bin_path, "run", str(toml), "--out", str(out), "--threads", "1",
+    t = subprocess.run(["/usr/bin/time", "-f", "%e %U %S %M", bin_path, "run", str(toml), "--out", str(out), "--threads", "1",
                         "--quiet"], capture_output=True, text=True, env={**os.environ, "OMP_NUM_THREADS": "1"})
     if t.returncode != 0:
         raise SystemExit(f"{label} {toml.name}: exit {t.returncode}\n{t.stderr}")
-    wall, rss_kib = t.stderr.strip().splitlines()[-1].split()
+    wall, user, system, rss_kib = t.stderr.strip().splitlines()[-1].split()
     s = json.loads((out / "summary.json").read_text())
-    r = {"label": label, "scenario": toml.name, "wall_s": float(wall), "max_rss_mib": int(rss_kib) / 1024,
-         "step_s": s["wall_seconds"], "particles": s["particles"], "bonds": s["bonds_initial"]}
-    print(f"{label:>4} {toml.name:<28} wall {r['wall_s']:7.2f} s (the step {r['step_s']:.2f} s)   max RSS "
-          f"{r['max_rss_mib']:6.0f} MiB   {r['particles']} particles, {r['bonds']} bonds", flush=True)
+    r = {"label": label, "scenario": toml.name, "wall_s": float(wall), "cpu_s": float(user) + float(system),
+         "max_rss_mib": int(rss_kib) / 1024, "step_s": s["wall_seconds"], "particles": s["particles"],
+         "bonds": s["bonds_initial"]}
+    print(f"{label:>4} {toml.name:<28} wall {r['wall_s']:7.2f} s, CPU {r['cpu_s']:7.2f} s (the step {r['step_s']:.2f} s "
+          f"wall)   max RSS {r['max_rss_mib']:6.0f} MiB   {r['particles']} particles, {r['bonds']} bonds", flush=True)
     return r
 
 
@@ -139,7 +141,7 @@ def cmd_scaling(args):
         as_file.write_text(scenario(2, csv.name, f'\n[bonding]\npairs_file = "bonds_{count}.csv"\n', kn, strength))
         results.append(run(args.bin, inline, "new") | {"pairs": count})
         results.append(run(args.bin, as_file, "new") | {"pairs": count})
-        if args.old:
+        if args.old and count <= args.old_max:
             results.append(run(args.old, inline, "old") | {"pairs": count})
     (d / "results.json").write_text(json.dumps(results, indent=1))
 
@@ -154,6 +156,8 @@ def main():
     sc.add_argument("bin")
     sc.add_argument("--old", help="a rockdem built before the one-merge bonding, to time it side by side")
     sc.add_argument("--counts", default="23000,46000,92000,183968")
+    sc.add_argument("--old-max", type=int, default=92000,
+                    help="time OLD_BIN up to this many pairs (it is quadratic: 184k pairs take minutes of CPU)")
     args = ap.parse_args()
     args.bin = str(Path(args.bin).resolve())
     if getattr(args, "old", None):
