@@ -485,33 +485,31 @@ std::vector<std::string> csv_cells(const std::string& line) {
 }
 
 /// One bond of [bonding] pairs or pairs_file: its two particles' input numbers (i < j) and where it is listed
-/// (the entry's line in the scenario, or the row of the file).
+/// (the entry of the array, from 0, and its line in the scenario; or the row of the file, twice).
 struct ListedBond {
     Index i, j;
-    long where;
+    long where, line;
 };
 
 /// [bonding] pairs = [[i, j], ...] or pairs_file = "bonds.csv" (columns i,j): the bonds listed, each two
 /// different particles of the n, none listed twice (either way round), sorted by (i, j) for World::bond_pairs.
 std::vector<std::pair<Index, Index>> read_bond_list(TableReader& b, Index n) {
     std::vector<ListedBond> listed;
-    // A bond's place is a line: the entry's in the scenario, or the row's in the file.
-    std::string file = b.file(), key = b.key_path("pairs"), place = "line";
-    auto add = [&](long i, long j, long where) {
+    std::string file = b.file(), key = b.key_path("pairs"), place = "entry";
+    auto add = [&](long i, long j, long where, long line) {
         if (i < 0 || j < 0 || i >= n || j >= n || i == j)
-            throw InputError(file, key, fmt::format("{}[{}, {}]: indices must be distinct and in [0, {}]",
-                                                    place == "row" ? fmt::format("row {}: ", where) : "", i, j, n - 1), int(where));
-        listed.push_back({Index(std::min(i, j)), Index(std::max(i, j)), where});
+            throw InputError(file, key, fmt::format("{} {}: [{}, {}]: indices must be distinct and in [0, {}]", place, where, i, j, n - 1), int(line));
+        listed.push_back({Index(std::min(i, j)), Index(std::max(i, j)), where, line});
     };
     if (b.has("pairs") && b.has("pairs_file")) b.fail("pairs_file", "give only one of bonding.pairs and bonding.pairs_file");
     if (const toml::node* pn = b.node("pairs")) {
         const toml::array* a = pn->as_array();
         if (!a) b.fail("pairs", "must be an array of particle index pairs [[i, j], ...]");
-        for (auto& e : *a) {
-            const toml::array* q = e.as_array();
+        for (std::size_t k = 0; k < a->size(); ++k) {
+            const toml::array* q = (*a)[k].as_array();
             if (!q || q->size() != 2 || !(*q)[0].is_integer() || !(*q)[1].is_integer())
-                throw InputError(file, key, "each entry is a pair of particle indices [i, j]", line_of(e));
-            add(long(*(*q)[0].value<int64_t>()), long(*(*q)[1].value<int64_t>()), line_of(e));
+                throw InputError(file, key, fmt::format("entry {}: each entry is a pair of particle indices [i, j]", k), line_of((*a)[k]));
+            add(long(*(*q)[0].value<int64_t>()), long(*(*q)[1].value<int64_t>()), long(k), line_of((*a)[k]));
         }
     } else if (b.has("pairs_file")) {
         file = beside_scenario(b.file(), b.string("pairs_file"));
@@ -539,7 +537,7 @@ std::vector<std::pair<Index, Index>> read_bond_list(TableReader& b, Index n) {
                     throw InputError(file, key, fmt::format("row {}: '{}' is not a particle number (an integer in [0, {}])", row, c, n - 1), int(row));
                 return v;
             };
-            add(index(ci), index(cj), row);
+            add(index(ci), index(cj), row, row);
         }
         if (listed.empty()) b.fail("pairs_file", "'" + file + "' lists no pairs");
     }
@@ -547,9 +545,10 @@ std::vector<std::pair<Index, Index>> read_bond_list(TableReader& b, Index n) {
     std::vector<std::pair<Index, Index>> pairs(listed.size());
     for (std::size_t k = 0; k < listed.size(); ++k) {
         if (k > 0 && listed[k].i == listed[k - 1].i && listed[k].j == listed[k - 1].j) {
-            const long first = std::min(listed[k].where, listed[k - 1].where), second = std::max(listed[k].where, listed[k - 1].where);
-            throw InputError(file, key, fmt::format("{}s {} and {} list the same pair [{}, {}] (a bond is listed once, in either order)",
-                                                    place, first, second, listed[k].i, listed[k].j), int(second));
+            const ListedBond& second = listed[k].where > listed[k - 1].where ? listed[k] : listed[k - 1];
+            throw InputError(file, key, fmt::format("{} {} and {} list the same pair [{}, {}] (a bond is listed once, in either order)",
+                                                    place == "row" ? "rows" : "entries", std::min(listed[k].where, listed[k - 1].where), second.where, listed[k].i,
+                                                    listed[k].j), int(second.line));
         }
         pairs[k] = {listed[k].i, listed[k].j};
     }

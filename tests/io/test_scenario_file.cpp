@@ -310,10 +310,10 @@ TEST(ScenarioFile, BondPairsFileBondsWhatTheSamePairsInlineBond) {
 // itself, a pair listed twice (either way round), a row that is not two particle numbers; the two keys together.
 TEST(ScenarioFile, BondPairsRefusedNamingTheLineOrRow) {
     const std::string text = kValid2D + "\n[bonding]\npairs = [[0, 1],\n         [1, 0]]\n";
-    expect_input_error(text, "bonding.pairs", {fmt::format("bad.toml:{}: bonding.pairs: lines {} and {} list the same pair [0, 1]",
-                                                           line_of(text, "[1, 0]"), line_of(text, "[0, 1]"), line_of(text, "[1, 0]"))});
-    expect_input_error(kValid2D + "\n[bonding]\npairs = [[1, 1]]\n", "bonding.pairs", {"[1, 1]: indices must be distinct and in [0, 1]"});
-    expect_input_error(kValid2D + "\n[bonding]\npairs = [[0, 1.5]]\n", "bonding.pairs", {"each entry is a pair of particle indices [i, j]"});
+    expect_input_error(text, "bonding.pairs", {fmt::format("bad.toml:{}: bonding.pairs: entries 0 and 1 list the same pair [0, 1]",
+                                                           line_of(text, "[1, 0]"))});
+    expect_input_error(kValid2D + "\n[bonding]\npairs = [[0, 1], [1, 1]]\n", "bonding.pairs", {"entry 1: [1, 1]: indices must be distinct and in [0, 1]"});
+    expect_input_error(kValid2D + "\n[bonding]\npairs = [[0, 1.5]]\n", "bonding.pairs", {"entry 0: each entry is a pair of particle indices [i, j]"});
     expect_input_error(kValid2D + "\n[bonding]\npairs = [[0, 1]]\npairs_file = \"b.csv\"\n", "bonding.pairs_file",
                        {"give only one of bonding.pairs and bonding.pairs_file"});
 
