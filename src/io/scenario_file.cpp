@@ -1,6 +1,7 @@
 #include "io/scenario_file.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -608,6 +609,124 @@ std::unique_ptr<Experiment<D>> read_experiment(TableReader& root, World<D>& w, c
     return e;
 }
 
+/// A file a scenario names: a relative path is taken from the scenario file's folder.
+std::string beside_scenario(const std::string& scenario_file, std::string path) {
+    if (!path.empty() && path[0] != '/' && !scenario_file.empty())
+        path = (std::filesystem::path(scenario_file).parent_path() / path).string();
+    return path;
+}
+
+/// A CSV cell without the spaces around it (and the '\r' of a Windows line end).
+std::string trimmed(std::string c) {
+    while (!c.empty() && (c.back() == '\r' || c.back() == ' ')) c.pop_back();
+    while (!c.empty() && c.front() == ' ') c.erase(c.begin());
+    return c;
+}
+
+/// A CSV header's column names, trimmed, each cut at its first space ("x [m]" -> "x").
+std::vector<std::string> csv_columns(const std::string& line) {
+    std::vector<std::string> columns;
+    std::stringstream hs(line);
+    std::string c;
+    while (std::getline(hs, c, ',')) {
+        c = trimmed(c);
+        columns.push_back(c.substr(0, c.find(' ')));
+    }
+    return columns;
+}
+
+/// A CSV row's cells, trimmed.
+std::vector<std::string> csv_cells(const std::string& line) {
+    std::vector<std::string> cells;
+    std::stringstream ls(line);
+    std::string c;
+    while (std::getline(ls, c, ',')) cells.push_back(trimmed(c));
+    return cells;
+}
+
+/// A CSV file opened for reading row by row, within the CSV limits (io/input_file.hpp), with its header row
+/// read (less a UTF-8 byte-order mark); `fail` reports a file that cannot be read or has no header (`columns`:
+/// what the header names, for the message).
+std::optional<LineReader> open_csv(const std::string& path, const std::string& what, const std::string& columns,
+                                   std::string& header, const std::function<void(const std::string&)>& fail) {
+    std::optional<LineReader> csv;
+    try {
+        csv.emplace(path, what, kMaxCsvFileBytes, kMaxCsvRowBytes);
+    } catch (const InputError& e) {
+        fail("'" + path + "': " + e.reason());
+    }
+    if (!csv->next(header)) fail("'" + path + "' is empty: the first row must be a header such as " + columns);
+    if (header.rfind("\xEF\xBB\xBF", 0) == 0) header.erase(0, 3);  // a UTF-8 byte-order mark
+    return csv;
+}
+
+/// One bond of [bonding] pairs or pairs_file: its two particles' input numbers (i < j) and where it is listed
+/// (the entry of the array, from 0, and its line in the scenario; or the row of the file, twice).
+struct ListedBond {
+    Index i, j;
+    long where, line;
+};
+
+/// [bonding] pairs = [[i, j], ...] or pairs_file = "bonds.csv" (columns i,j): the bonds listed, each two
+/// different particles of the n, none listed twice (either way round), sorted by (i, j) for World::bond_pairs.
+std::vector<std::pair<Index, Index>> read_bond_list(TableReader& b, Index n) {
+    std::vector<ListedBond> listed;
+    std::string file = b.file(), key = b.key_path("pairs"), place = "entry";
+    auto add = [&](long i, long j, long where, long line) {
+        if (i < 0 || j < 0 || i >= n || j >= n || i == j)
+            throw InputError(file, key, fmt::format("{} {}: [{}, {}]: indices must be distinct and in [0, {}]", place, where, i, j, n - 1), int(line));
+        listed.push_back({Index(std::min(i, j)), Index(std::max(i, j)), where, line});
+    };
+    if (b.has("pairs") && b.has("pairs_file")) b.fail("pairs_file", "give only one of bonding.pairs and bonding.pairs_file");
+    if (const toml::node* pn = b.node("pairs")) {
+        const toml::array* a = pn->as_array();
+        if (!a) b.fail("pairs", "must be an array of particle index pairs [[i, j], ...]");
+        for (std::size_t k = 0; k < a->size(); ++k) {
+            const toml::array* q = (*a)[k].as_array();
+            if (!q || q->size() != 2 || !(*q)[0].is_integer() || !(*q)[1].is_integer())
+                throw InputError(file, key, fmt::format("entry {}: each entry is a pair of particle indices [i, j]", k), line_of((*a)[k]));
+            add(long(*(*q)[0].value<int64_t>()), long(*(*q)[1].value<int64_t>()), long(k), line_of((*a)[k]));
+        }
+    } else if (b.has("pairs_file")) {
+        file = beside_scenario(b.file(), b.string("pairs_file"));
+        key = b.key_path("pairs_file"), place = "row";
+        std::string line;
+        std::optional<LineReader> csv = open_csv(file, "bond file", "i,j", line, [&](const std::string& why) { b.fail("pairs_file", why); });
+        const std::vector<std::string> columns = csv_columns(line);
+        const auto ci = std::find(columns.begin(), columns.end(), "i"), cj = std::find(columns.begin(), columns.end(), "j");
+        if (ci == columns.end() || cj == columns.end()) b.fail("pairs_file", "'" + file + "': the header needs columns i,j");
+        while (csv->next(line)) {
+            const long row = csv->line_number();
+            if (line.empty()) continue;
+            const std::vector<std::string> cells = csv_cells(line);
+            if (cells.size() != columns.size())
+                throw InputError(file, key, fmt::format("row {}: {} values, the header has {} columns", row, cells.size(), columns.size()), int(row));
+            auto index = [&](auto column) {
+                const std::string& c = cells[std::size_t(column - columns.begin())];
+                long v = 0;
+                const auto [end, err] = std::from_chars(c.data(), c.data() + c.size(), v);
+                if (c.empty() || err != std::errc() || end != c.data() + c.size())
+                    throw InputError(file, key, fmt::format("row {}: '{}' is not a particle number (an integer in [0, {}])", row, c, n - 1), int(row));
+                return v;
+            };
+            add(index(ci), index(cj), row, row);
+        }
+        if (listed.empty()) b.fail("pairs_file", "'" + file + "' lists no pairs");
+    }
+    std::sort(listed.begin(), listed.end(), [](const ListedBond& x, const ListedBond& y) { return std::tie(x.i, x.j) < std::tie(y.i, y.j); });
+    std::vector<std::pair<Index, Index>> pairs(listed.size());
+    for (std::size_t k = 0; k < listed.size(); ++k) {
+        if (k > 0 && listed[k].i == listed[k - 1].i && listed[k].j == listed[k - 1].j) {
+            const ListedBond& second = listed[k].where > listed[k - 1].where ? listed[k] : listed[k - 1];
+            throw InputError(file, key, fmt::format("{} {} and {} list the same pair [{}, {}] (a bond is listed once, in either order)",
+                                                    place == "row" ? "rows" : "entries", std::min(listed[k].where, listed[k - 1].where), second.where, listed[k].i,
+                                                    listed[k].j), int(second.line));
+        }
+        pairs[k] = {listed[k].i, listed[k].j};
+    }
+    return pairs;
+}
+
 template <int D>
 std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
     auto world = std::make_unique<World<D>>();
@@ -837,20 +956,7 @@ std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
             const real r_max = *std::max_element(w.particles.radius.begin(), w.particles.radius.end());
             sc.bonds_installed += w.bond_touching_pairs(b.number("gap_tolerance", gap_tolerance(r_max)));
         }
-        if (const toml::node* pn = b.node("pairs")) {
-            const toml::array* a = pn->as_array();
-            if (!a) b.fail("pairs", "must be an array of particle index pairs [[i, j], ...]");
-            for (auto& e : *a) {
-                const toml::array* q = e.as_array();
-                if (!q || q->size() != 2 || !(*q)[0].is_integer() || !(*q)[1].is_integer())
-                    b.fail("pairs", "each entry is a pair of particle indices [i, j]");
-                const long i = long(*(*q)[0].value<int64_t>()), j = long(*(*q)[1].value<int64_t>());
-                if (i < 0 || j < 0 || i >= w.particles.size() || j >= w.particles.size() || i == j)
-                    b.fail("pairs", fmt::format("[{}, {}]: indices must be distinct and in [0, {}]", i, j, w.particles.size() - 1));
-                w.add_bond(Index(i), Index(j));
-                ++sc.bonds_installed;
-            }
-        }
+        if (b.has("pairs") || b.has("pairs_file")) sc.bonds_installed += w.bond_pairs(read_bond_list(b, w.particles.size()));
         // Heterogeneous bond strengths (off by default): applied to every bond made so far.
         const std::string distribution = b.choice("strength_distribution", {"none", "weibull", "normal"}, "none");
         if (distribution != "none") {
@@ -909,36 +1015,16 @@ bool read_specimen(TableReader& root, World<D>& w, Scenario& sc,
         std::string path = r.string("file");
         if (!path.empty() && path[0] != '/' && !root.file().empty())
             path = (std::filesystem::path(root.file()).parent_path() / path).string();
-        std::optional<LineReader> csv;
-        try {
-            csv.emplace(path, "CSV file", kMaxCsvFileBytes, kMaxCsvRowBytes);
-        } catch (const InputError& e) {
-            r.fail("file", "'" + path + "': " + e.reason());
-        }
         std::string line;
-        long row = 0;
+        std::optional<LineReader> csv = open_csv(path, "CSV file", D == 2 ? "x,y,radius" : "x,y,z,radius", line, [&](const std::string& why) { r.fail("file", why); });
+        long row = 1;
         auto next_row = [&]() {
             const bool more = csv->next(line);
             row = csv->line_number();
             while (!line.empty() && line.back() == ' ') line.pop_back();
             return more;
         };
-        auto trimmed = [](std::string c) {
-            while (!c.empty() && (c.back() == '\r' || c.back() == ' ')) c.pop_back();
-            while (!c.empty() && c.front() == ' ') c.erase(c.begin());
-            return c;
-        };
-        auto cells_of = [&](const std::string& text) {
-            std::vector<std::string> cells;
-            std::stringstream ls(text);
-            std::string c;
-            while (std::getline(ls, c, ',')) cells.push_back(trimmed(c));
-            return cells;
-        };
-        if (!next_row()) r.fail("file", "'" + path + "' is empty: the first row must be a header such as x,y,radius");
-        if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a UTF-8 byte-order mark
-        std::vector<std::string> columns = cells_of(line);
-        for (auto& c : columns) c = c.substr(0, c.find(' '));  // "x [m]" -> "x"
+        const std::vector<std::string> columns = csv_columns(line);  // "x [m]" -> "x"
         auto column = [&](const std::string& name) {
             for (std::size_t k = 0; k < columns.size(); ++k)
                 if (columns[k] == name) return int(k);
@@ -957,7 +1043,7 @@ bool read_specimen(TableReader& root, World<D>& w, Scenario& sc,
         const long max_rows = max_particles_in_memory(D);
         while (next_row()) {
             if (line.empty()) continue;
-            const std::vector<std::string> cells = cells_of(line);
+            const std::vector<std::string> cells = csv_cells(line);
             if (cells.size() > columns.size())
                 throw InputError(path, "", fmt::format("row {} has {} columns, more than the {} of the header", row, cells.size(),
                                                        columns.size()), int(row));
