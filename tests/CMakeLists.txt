@@ -33,6 +33,7 @@ add_executable(rockdem_tests
   scenario/test_quasi_static.cpp      # A11
   scenario/test_calibration.cpp
   scenario/test_unstable_run.cpp
+  scenario/test_run_length.cpp        # the expected step count and simulation.max_steps
   specimen/test_bond_strength_spread.cpp
   specimen/test_residual_stress.cpp
 )

@@ -466,6 +466,7 @@ std::unique_ptr<World<D>> build_world(TableReader& root, Scenario& sc) {
             s.fail_missing("duration", "missing: give simulation.duration [s] or simulation.steps (a test with a stop rule may omit both)");
         if (has_duration) sc.control.duration = s.number("duration", positive("s"));
         if (has_steps) sc.control.steps = s.integer("steps", 0, 4'000'000'000L);
+        sc.control.max_steps = s.number("max_steps", Range{1, 1e15, false, false, "steps"}, 1e9);
         sc.control.output_interval = s.integer("output_interval", 1, 1'000'000'000L, 100);
         sc.control.threads = int(s.integer("threads", 0, 1024, 0));
         sc.control.checkpoint_interval = s.integer("checkpoint_interval", 0, 4'000'000'000L, 0);

@@ -20,6 +20,8 @@ struct RunControl {
     long steps = -1;          ///< number of steps, or -1 when `duration` is given
     real duration = -1;       ///< simulated time [s], or -1 when `steps` is given
     /// An experiment without steps or duration runs until its stop rule, or this simulated time [s].
+    /// A run expected to take more steps than this is refused (scenario/run_length.hpp) [steps].
+    real max_steps = 1e9;
     long output_interval = 100;  ///< steps between rows of history.csv
     int threads = 0;             ///< OpenMP threads; 0: the default (all cores)
     long checkpoint_interval = 0;  ///< steps between checkpoints (OUT/checkpoint.bin); 0: none

@@ -13,6 +13,7 @@
 #include "analysis/fragments.hpp"
 #include "core/error.hpp"
 #include "core/permutation.hpp"
+#include "io/output.hpp"
 #include "scenario/pictures.hpp"
 
 namespace rockdem {
@@ -344,6 +345,11 @@ real CuttingTest<D>::time_limit(const World<D>&) const {
 }
 
 template <int D>
+StepEstimate CuttingTest<D>::expected_steps(const World<D>& world) const {
+    return {travel_end_ / spec_.speed / world.time_step(), "scenario.speed, scenario.cut_length, simulation.time_step"};
+}
+
+template <int D>
 void CuttingTest<D>::before_step(World<D>&) {}
 
 template <int D>
@@ -568,11 +574,11 @@ void CuttingTest<D>::write_files(const World<D>& world, const std::string& dir) 
     } catch (const InputError&) {
     }
     write_cutting_pictures<D>(dir, world, time_, cutting_force_, normal_force_, evans_force(), nishimatsu, nishimatsu16);
-    std::ofstream out(dir + "/chips.csv");
-    out << "time [s],tool_travel [m],particles,area [" << (D == 2 ? "m^2" : "m^3") << "],peak_cutting_force_before ["
-        << (D == 2 ? "N/m" : "N") << "]\n";
+    std::string chips = fmt::format("time [s],tool_travel [m],particles,area [{}],peak_cutting_force_before [{}]\n",
+                                    D == 2 ? "m^2" : "m^3", D == 2 ? "N/m" : "N");
     for (const auto& c : chips_)
-        out << fmt::format("{:.9g},{:.9g},{},{:.9g},{:.9g}\n", c.time, c.tool_travel, c.particles, c.area, c.cutting_force_peak);
+        chips += fmt::format("{:.9g},{:.9g},{},{:.9g},{:.9g}\n", c.time, c.tool_travel, c.particles, c.area, c.cutting_force_peak);
+    write_output(dir + "/chips.csv", chips);
 }
 
 template <int D>

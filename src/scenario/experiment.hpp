@@ -17,6 +17,13 @@
 
 namespace rockdem {
 
+/// The steps an experiment's stop rule is expected to take at the world's time step, and the scenario keys
+/// that set that number (for the run's step limit, scenario/run_length.hpp). 0 steps: no stop rule.
+struct StepEstimate {
+    double steps = 0;
+    std::string keys;
+};
+
 template <int D>
 class Experiment {
 public:
@@ -32,6 +39,11 @@ public:
     virtual real time_limit(const World<D>& world) const {
         (void)world;
         return 0;
+    }
+    /// The steps until the stop rule is expected to be met (none by default).
+    virtual StepEstimate expected_steps(const World<D>& world) const {
+        (void)world;
+        return {};
     }
     /// The stop rule of the test has been met.
     virtual bool finished() const { return false; }

@@ -109,6 +109,14 @@ real LabTest<D>::time_limit(const World<D>&) const {
 }
 
 template <int D>
+StepEstimate LabTest<D>::expected_steps(const World<D>& world) const {
+    // The strain target at full speed; the ramp counts half (the speed rises linearly over it).
+    const real time = 0.5 * ramp_ + spec_.max_strain * length0_ / (2 * spec_.loading_speed);
+    return {time / world.time_step(), std::string("scenario.max_strain, scenario.loading_speed, ") +
+                                          (spec_.ramp_time > 0 ? "scenario.ramp_time, " : "") + "simulation.time_step"};
+}
+
+template <int D>
 void LabTest<D>::before_step(World<D>& world) {
     const real v = current_speed(world.time());
     Vec<D> up{};

@@ -38,6 +38,7 @@ public:
     void renumber(const std::vector<Index>& new_index_of_old) override;
     bool finished() const override { return finished_; }
     real time_limit(const World<D>& world) const override;
+    StepEstimate expected_steps(const World<D>& world) const override;
     std::vector<std::string> history_columns() const override;
     std::vector<real> history_values() const override;
     nlohmann::json results(const World<D>& world) const override;
