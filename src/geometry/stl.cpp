@@ -159,6 +159,8 @@ void write_stl(const std::string& path, const TriangleMesh& mesh) {
         const std::uint16_t attr = 0;
         out.write(reinterpret_cast<const char*>(&attr), 2);
     }
+    out.close();
+    if (!out) throw RunError("cannot write " + path + " (disk full?)");
 }
 
 TriangleMesh conical_pick(real half_angle, real tip_radius, real length, int segments) {

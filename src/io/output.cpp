@@ -1,6 +1,9 @@
 #include "io/output.hpp"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 
 #include <fmt/format.h>
 #include <fmt/os.h>
@@ -12,16 +15,46 @@ namespace rockdem {
 namespace {
 const char* kAxis[3] = {"x", "y", "z"};
 
-std::ofstream open_or_throw(const std::string& path) {
+std::string system_reason() { return errno ? std::string(": ") + std::strerror(errno) : std::string(); }
+}  // namespace
+
+void prepare_output_folder(const std::string& dir) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) throw InputError(dir, "--out", "cannot create the output folder: " + ec.message());
+    if (!fs::is_directory(dir, ec)) throw InputError(dir, "--out", "is not a folder");
+    const std::string probe = (fs::path(dir) / ".rockdem_write_test").string();
+    errno = 0;
+    std::ofstream out(probe);
+    out << "rockdem\n";
+    out.close();
+    if (!out) throw InputError(dir, "--out", "cannot write into the output folder" + system_reason());
+    fs::remove(probe, ec);
+}
+
+std::ofstream open_output(const std::string& path) {
+    errno = 0;
     std::ofstream out(path);
-    if (!out) throw RunError("cannot write " + path);
+    if (!out) throw RunError("cannot write " + path + system_reason());
     return out;
 }
-}  // namespace
+
+void close_output(std::ofstream& out, const std::string& path) {
+    errno = 0;
+    out.close();
+    if (!out) throw RunError("cannot write " + path + system_reason());
+}
+
+void write_output(const std::string& path, const std::string& text) {
+    std::ofstream out = open_output(path);
+    out << text;
+    close_output(out, path);
+}
 
 template <int D>
 HistoryWriter<D>::HistoryWriter(const std::string& path, const World<D>& world, const std::vector<std::string>& extra_columns)
-    : out_(open_or_throw(path)) {
+    : path_(path), out_(open_output(path)) {
     out_ << "time [s],step,kinetic_energy [" << energy_unit<D>() << "],elastic_energy [" << energy_unit<D>()
          << "],contacts,intact_bonds,broken_bonds";
     for (const auto& w : world.walls) {
@@ -35,6 +68,13 @@ HistoryWriter<D>::HistoryWriter(const std::string& path, const World<D>& world, 
     }
     for (const auto& c : extra_columns) out_ << ',' << c;
     out_ << '\n';
+}
+
+template <int D>
+void HistoryWriter<D>::flush() {
+    errno = 0;
+    out_.flush();
+    if (!out_) throw RunError("cannot write " + path_ + system_reason());
 }
 
 template <int D>
@@ -57,7 +97,7 @@ void HistoryWriter<D>::write_row(const World<D>& world, const std::vector<real>&
 
 template <int D>
 void write_particles_csv(const std::string& path, const World<D>& world) {
-    std::ofstream out = open_or_throw(path);
+    std::ofstream out = open_output(path);
     out << "id";
     for (int k = 0; k < D; ++k) out << ',' << kAxis[k] << " [m]";
     for (int k = 0; k < D; ++k) out << ",v" << kAxis[k] << " [m/s]";
@@ -79,11 +119,12 @@ void write_particles_csv(const std::string& path, const World<D>& world) {
         row += fmt::format(",{:.9g},{}\n", p.radius[i], bonds[i]);
         out << row;
     }
+    close_output(out, path);
 }
 
 template <int D>
 void write_broken_bonds_csv(const std::string& path, const World<D>& world) {
-    std::ofstream out = open_or_throw(path);
+    std::ofstream out = open_output(path);
     out << "time [s],step,particle_i,particle_j";
     for (int k = 0; k < D; ++k) out << ',' << kAxis[k] << " [m]";
     out << ",mode,normal_force [" << force_unit<D>() << "],shear_force [" << force_unit<D>() << "]\n";
@@ -95,11 +136,12 @@ void write_broken_bonds_csv(const std::string& path, const World<D>& world) {
         row += fmt::format(",{},{:.9g},{:.9g}\n", break_mode_name(e.mode), e.normal_force, e.shear_force);
         out << row;
     }
+    close_output(out, path);
 }
 
 template <int D>
 void write_specimen_csv(const std::string& path, const World<D>& world) {
-    std::ofstream out = open_or_throw(path);
+    std::ofstream out = open_output(path);
     out << (D == 2 ? "x,y" : "x,y,z") << ",radius,material,fixed\n";
     const auto& p = world.particles;
     for (Index i : world.index_of_id()) {  // in the input's order
@@ -109,6 +151,7 @@ void write_specimen_csv(const std::string& path, const World<D>& world) {
                            p.constraint[i] == Constraint::Fixed ? 1 : 0);
         out << row;
     }
+    close_output(out, path);
 }
 
 template class HistoryWriter<2>;

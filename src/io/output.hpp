@@ -10,6 +10,17 @@
 
 namespace rockdem {
 
+/// Creates the output folder `dir` (and its parents) and writes a test file into it, before any work is
+/// done; InputError naming the folder when it cannot be used (a file of that name, no permission, a name
+/// too long).
+void prepare_output_folder(const std::string& dir);
+/// An output file opened for writing (replacing it); RunError naming the file and the system's reason.
+std::ofstream open_output(const std::string& path);
+/// Flushes and closes `out`; RunError naming the file when anything written to it was lost (disk full).
+void close_output(std::ofstream& out, const std::string& path);
+/// `text` into the file `path`, checked as open_output and close_output do.
+void write_output(const std::string& path, const std::string& text);
+
 /// history.csv: time, step, energies, contact and bond counts, and each wall's force and moment.
 template <int D>
 class HistoryWriter {
@@ -17,9 +28,11 @@ public:
     /// `extra_columns`: names (with units) of experiment-specific columns appended to each row.
     HistoryWriter(const std::string& path, const World<D>& world, const std::vector<std::string>& extra_columns = {});
     void write_row(const World<D>& world, const std::vector<real>& extra_values = {});
-    void flush() { out_.flush(); }
+    /// Writes what is buffered; RunError when a row could not be written.
+    void flush();
 
 private:
+    std::string path_;
     std::ofstream out_;
 };
 

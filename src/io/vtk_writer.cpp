@@ -137,6 +137,7 @@ struct Piece {
         std::ofstream out(path, std::ios::binary);
         if (!out) throw RunError("cannot write " + path);
         out << s;
+        out.flush();
         if (!out) throw RunError("cannot write " + path);
     }
 };
@@ -396,6 +397,7 @@ void VtkSeries<D>::finish() {
         std::ofstream out(tmp, std::ios::binary);
         if (!out) throw RunError("cannot write " + tmp);
         out << s;
+        out.flush();
         if (!out) throw RunError("cannot write " + tmp);
     }
     std::error_code ec;

@@ -13,6 +13,7 @@
 #include <toml++/toml.h>
 
 #include "core/error.hpp"
+#include "io/output.hpp"
 #include "io/scenario_file.hpp"
 #include "scenario/builtin.hpp"
 #include "scenario/run.hpp"
@@ -474,9 +475,9 @@ CalibrationResult calibrate(const CalibrationTargets& T, const CalibrationOption
     if (options.seeds < 1) throw InputError("", "--seeds", "needs at least 1 seed");
     if (options.max_iterations < 1) throw InputError("", "--max-iterations", "needs at least 1 iteration");
     if (!(options.tolerance > 0 && options.tolerance < 1)) throw InputError("", "--tolerance", "must be in (0, 1)");
+    prepare_output_folder(options.out_dir);
     const Problem pb = make_problem(options);
     const auto t0 = std::chrono::steady_clock::now();
-    fs::create_directories(options.out_dir);
     const int D = pb.dimension;
     auto say = [&](const std::string& line) {
         if (options.log) options.log(line);
@@ -804,7 +805,7 @@ CalibrationResult calibrate(const CalibrationTargets& T, const CalibrationOption
         stat(f, res.mean.*f, res.spread.*f);
     res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-    std::ofstream(fs::path(options.out_dir) / "calibrated_rock.toml") << calibrated_rock_toml(options, T, res);
+    write_output((fs::path(options.out_dir) / "calibrated_rock.toml").string(), calibrated_rock_toml(options, T, res));
     nlohmann::json j = res.to_json(T);
     j["dimension"] = D;
     j["rock_material"] = pb.rock;
@@ -820,7 +821,7 @@ CalibrationResult calibrate(const CalibrationTargets& T, const CalibrationOption
         "log(R_t/R_n), and on nu in log(k_t/k_n) when nu is a target; k_n and R_n set each iteration by the scaling "
         "E ~ k_n, sigma ~ R_n at fixed ratios (the first iteration is the scaling step). Each iteration runs one compression "
         "and one tension (or Brazilian) test on the first seed's specimen; the result is then run on every seed.";
-    std::ofstream(fs::path(options.out_dir) / "calibration.json") << j.dump(2) << '\n';
+    write_output((fs::path(options.out_dir) / "calibration.json").string(), j.dump(2) + '\n');
     return res;
 }
 

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "io/output.hpp"
 #include "io/picture.hpp"
 #include "io/scenario_file.hpp"
 
@@ -82,7 +83,7 @@ void write_sweep_plot(const nlohmann::json& table, const std::vector<SweepAxis>&
 nlohmann::json run_sweep(const std::string& scenario_text, const std::string& file_name, const std::vector<SweepAxis>& axes,
                          const std::vector<std::string>& overrides, const std::string& out_dir, bool quiet) {
     if (axes.empty()) throw InputError("--vary", "", "a sweep needs at least one --vary KEY=v1,v2,...");
-    std::filesystem::create_directories(out_dir);
+    prepare_output_folder(out_dir);
     std::size_t total = 1;
     for (const auto& a : axes) total *= a.values.size();
     // Check every combination reads before running any (bad input fails fast, exit 2).
@@ -124,18 +125,19 @@ nlohmann::json run_sweep(const std::string& scenario_text, const std::string& fi
                 }
         table.push_back(row);
     }
-    std::ofstream csv(out_dir + "/sweep.csv");
-    for (const auto& a : axes) csv << a.key << ',';
-    csv << "status";
-    for (const auto& k : result_keys) csv << ',' << k;
-    csv << '\n';
+    std::string csv;
+    for (const auto& a : axes) csv += a.key + ',';
+    csv += "status";
+    for (const auto& k : result_keys) csv += ',' + k;
+    csv += '\n';
     for (const auto& row : table) {
-        for (const auto& a : axes) csv << row[a.key].get<std::string>() << ',';
-        csv << row["status"].get<std::string>();
-        for (const auto& k : result_keys) csv << ',' << (row.contains(k) ? fmt::format("{:.9g}", row[k].get<double>()) : "");
-        csv << '\n';
+        for (const auto& a : axes) csv += row[a.key].get<std::string>() + ',';
+        csv += row["status"].get<std::string>();
+        for (const auto& k : result_keys) csv += ',' + (row.contains(k) ? fmt::format("{:.9g}", row[k].get<double>()) : "");
+        csv += '\n';
     }
-    std::ofstream(out_dir + "/sweep.json") << table.dump(2) << '\n';
+    write_output(out_dir + "/sweep.csv", csv);
+    write_output(out_dir + "/sweep.json", table.dump(2) + '\n');
     write_sweep_plot(table, axes, out_dir);
     return table;
 }
