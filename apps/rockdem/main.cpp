@@ -19,6 +19,7 @@
 #include "analysis/analytical.hpp"
 #include "core/error.hpp"
 #include "core/threads.hpp"
+#include "io/output.hpp"
 #include "io/scenario_file.hpp"
 #include "scenario/builtin.hpp"
 #include "scenario/calibration.hpp"
@@ -65,6 +66,7 @@ private:
 }  // namespace
 
 int main(int argc, char** argv) {
+    rockdem::apply_default_wait_policy(argv);  // may start the program again, once, with GOMP_SPINCOUNT set
     CLI::App app{"rockdem: discrete element simulation of rock cutting (bonded discs in 2D, spheres in 3D)"};
     app.set_version_flag("--version", std::string("rockdem ") + ROCKDEM_VERSION);
     app.require_subcommand(1);
@@ -279,25 +281,24 @@ int main(int argc, char** argv) {
         }
         if (run->parsed()) {
             if (scenario_path.empty()) scenario_path = "paper-cutting";
-            rockdem::Scenario sc;
-            if (const auto* b = rockdem::find_builtin_scenario(scenario_path); b && !std::ifstream(scenario_path)) {
-                sc = rockdem::read_scenario(b->text, b->name, overrides);
-            } else {
-                if (!std::ifstream(scenario_path)) {
-                    std::string names;
-                    for (const auto& bi : rockdem::builtin_scenarios()) names += (names.empty() ? "" : ", ") + bi.name;
-                    throw rockdem::InputError(scenario_path, "",
-                                              "cannot open the scenario file, and there is no built-in scenario of this name (built-ins: " + names + ")");
-                }
-                sc = rockdem::load_scenario_file(scenario_path, overrides);
+            const auto* builtin = rockdem::find_builtin_scenario(scenario_path);
+            if (builtin && std::ifstream(scenario_path)) builtin = nullptr;  // a file of that name comes first
+            if (!builtin && !std::ifstream(scenario_path)) {
+                std::string names;
+                for (const auto& bi : rockdem::builtin_scenarios()) names += (names.empty() ? "" : ", ") + bi.name;
+                throw rockdem::InputError(scenario_path, "",
+                                          "cannot open the scenario file, and there is no built-in scenario of this name (built-ins: " + names + ")");
             }
-            if (threads > 0) rockdem::set_thread_count(threads);
             rockdem::RunOptions opt;
-            opt.out_dir = out_dir.empty() ? "runs/" + sc.name : out_dir;
+            opt.out_dir = out_dir.empty() ? "runs/" + std::filesystem::path(builtin ? builtin->name : scenario_path).stem().string() : out_dir;
             if (!restart_file.empty() && out_dir.empty()) {
                 const std::string folder = std::filesystem::path(restart_file).parent_path().string();
                 opt.out_dir = folder.empty() ? "." : folder;
             }
+            rockdem::prepare_output_folder(opt.out_dir);  // before the specimen is built
+            rockdem::Scenario sc = builtin ? rockdem::read_scenario(builtin->text, builtin->name, overrides)
+                                           : rockdem::load_scenario_file(scenario_path, overrides);
+            if (threads > 0) rockdem::set_thread_count(threads);
             opt.quiet = quiet;
             opt.checkpoint_every = checkpoint_every;
             opt.restart_file = restart_file;

@@ -16,6 +16,7 @@
 #include "io/output.hpp"
 #include "io/picture.hpp"
 #include "io/vtk_writer.hpp"
+#include "scenario/run_length.hpp"
 
 namespace rockdem {
 
@@ -159,10 +160,10 @@ void merge_history(const std::string& target, const std::string& kept, const std
     std::getline(in, header);
     const std::string tmp = target + ".tmp";
     {
-        std::ofstream out(tmp, std::ios::trunc);
-        if (!out) throw RunError("cannot write " + tmp);
+        std::ofstream out = open_output(tmp);
         out << header << '\n' << kept;
         while (std::getline(in, line)) out << line << '\n';
+        close_output(out, tmp);
     }
     std::error_code ec;
     std::filesystem::rename(tmp, target, ec);
@@ -172,7 +173,7 @@ void merge_history(const std::string& target, const std::string& kept, const std
 template <int D>
 nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experiment, const RunOptions& opt) {
     namespace fs = std::filesystem;
-    fs::create_directories(opt.out_dir);
+    prepare_output_folder(opt.out_dir);
     const std::string dir = opt.out_dir + "/";
 
     // All of this from the world as the scenario built it, so that a restart computes the same.
@@ -332,6 +333,7 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
     s["renumberings"] = world.renumber_count();  // along the space-filling curve, at load and during the run
     s["wall_seconds"] = wall_seconds;
     s["threads"] = thread_count();
+    s["omp_wait_policy"] = wait_policy();
     // The instruction set of the 3D pair loop's lanes (the same bits whichever), and how much of the list they took.
     if constexpr (D == 3) {
         s["simd_lanes"] = simd_lanes_name(simd_lanes());
@@ -369,7 +371,7 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
     if (checkpointed) s["checkpoint"] = {{"file", checkpoint_path}, {"step", loop.steps_done}, {"every", checkpoint_every}};
     s["status"] = !failure.empty() ? "failed" : interrupted ? "interrupted" : "completed";
     if (!failure.empty()) s["error"] = failure;
-    std::ofstream(dir + "summary.json") << s.dump(2) << '\n';
+    write_output(dir + "summary.json", s.dump(2) + '\n');
     if (!failure.empty()) throw RunError(failure + " (outputs so far are in " + opt.out_dir + ")");
     return s;
 }
@@ -377,6 +379,7 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
 }  // namespace
 
 nlohmann::json run_scenario(Scenario& scenario, const RunOptions& options) {
+    check_run_length(scenario);
     if (scenario.control.threads > 0) set_thread_count(scenario.control.threads);
     if (scenario.dimension == 2)
         return run_world(scenario, *std::get<std::unique_ptr<World<2>>>(scenario.world),

@@ -52,3 +52,18 @@ foreach(_steps 300 1)
                    -DOUT=${_cli_out}/stepping_time_${_steps} -DSTEPS=${_steps} -P ${_cli_dir}/check_stepping_time.cmake)
   set_tests_properties(cli.stepping_time_${_steps} PROPERTIES LABELS cli TIMEOUT 60)
 endforeach()
+
+# An unusable --out and output files that cannot be written (tests/cli/check_output_folder.cmake).
+add_test(NAME cli.output_folder
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rockdem> -DSCENARIO=${PROJECT_SOURCE_DIR}/examples/bond_tension.toml
+                 -DCUT=${_cli_dir}/restart_cutting.toml -DSPECIMEN_ERROR=${_cli_dir}/../io/bad_input/specimen_too_small.toml
+                 -DOUT=${_cli_out}/output_folder -P ${_cli_dir}/check_output_folder.cmake)
+set_tests_properties(cli.output_folder PROPERTIES LABELS cli TIMEOUT 120)
+
+# The OpenMP wait policy in effect: rockdem's default unless the user sets one (libgomp builds only).
+if(ROCKDEM_OPENMP AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  add_test(NAME cli.wait_policy
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rockdem> -DSCENARIO=${PROJECT_SOURCE_DIR}/examples/bond_tension.toml
+                   -DOUT=${_cli_out}/wait_policy -P ${_cli_dir}/check_wait_policy.cmake)
+  set_tests_properties(cli.wait_policy PROPERTIES LABELS cli TIMEOUT 60)
+endif()
