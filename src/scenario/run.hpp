@@ -29,7 +29,9 @@ struct RunOptions {
 /// Runs the scenario to its end and writes summary.json, history.csv, particles.csv, broken_bonds.csv.
 /// Returns the summary. Throws RunError when the run goes unstable (the outputs so far are written first):
 /// a non-finite position, an energy blow-up or a particle leaving the domain (see docs/scenario_format.md).
-/// Throws InputError when options.restart_file cannot be read or belongs to another scenario.
+/// Throws InputError before the first step when the run is expected to take more than simulation.max_steps
+/// steps (scenario/run_length.hpp) or options.out_dir cannot be used, and when options.restart_file cannot
+/// be read or belongs to another scenario. Throws RunError when an output file cannot be written.
 nlohmann::json run_scenario(Scenario& scenario, const RunOptions& options);
 
 }  // namespace rockdem
