@@ -205,7 +205,7 @@ struct RunLoopState {
 /// `scenario.tool_file` are left out too: what the files hold is part of the set-up, through the particles
 /// and the walls. docs/scenario_format.md, "Checkpoint and restart", has the table.
 inline const std::vector<std::string> kAppliedOnRestart = {
-    "simulation.steps",      "simulation.duration",   "simulation.output_interval", "simulation.threads",
+    "simulation.steps",      "simulation.duration",   "simulation.max_steps", "simulation.output_interval", "simulation.threads",
     "simulation.checkpoint_interval", "simulation.domain_limit", "output.vtk_interval", "output.snapshot_times",
     "output.snapshot_colouring", "specimen.file", "scenario.tool_file"};
 
