@@ -32,6 +32,7 @@ add_executable(rockdem_tests
   scenario/test_cutting.cpp
   scenario/test_quasi_static.cpp      # A11
   scenario/test_calibration.cpp
+  scenario/test_calibrated_rocks.cpp  # the shipped calibrated rocks give their stated figures
   scenario/test_unstable_run.cpp
   specimen/test_bond_strength_spread.cpp
   specimen/test_residual_stress.cpp

@@ -134,7 +134,7 @@ int main(int argc, char** argv) {
     auto* calibrate = app.add_subcommand("calibrate", "Find the rock's micro-parameters (k_n, k_t/k_n, R_n, R_t/R_n) that give target E, sigma_c, sigma_t (and nu) in simulated lab tests");
     std::string cal_scenario, cal_out = "runs/calibration", cal_tensile = "direct";
     double cal_e = 0, cal_sc = 0, cal_st = 0, cal_nu = -2, cal_tol = 0.05;
-    int cal_seeds = 3, cal_dim = 0, cal_iter = 10, cal_threads = 1;
+    int cal_dim = 0, cal_iter = 10, cal_threads = 1;
     bool cal_quiet = false;
     calibrate->add_option("scenario", cal_scenario, "Starting scenario: a file with [specimen], [[materials]], [[interactions]] (default: built-in paper-compression in 2D, a 20 mm box of spheres in 3D)");
     calibrate->add_option("--youngs-modulus", cal_e, "target E [Pa]")->required()->check(CLI::PositiveNumber);
@@ -142,7 +142,9 @@ int main(int argc, char** argv) {
     calibrate->add_option("--tensile-strength", cal_st, "target sigma_t [Pa]")->required()->check(CLI::PositiveNumber);
     calibrate->add_option("--poisson-ratio", cal_nu, "target nu (optional; without it k_t/k_n keeps its starting value)")->check(CLI::Range(-0.99, 0.99));
     calibrate->add_option("--tensile-test", cal_tensile, "test giving sigma_t: direct (default, as the paper) or brazilian (2D)")->check(CLI::IsMember({"direct", "brazilian"}));
-    calibrate->add_option("--seeds", cal_seeds, "specimen seeds the result is verified on (default 3)")->check(CLI::Range(1, 100));
+    std::string cal_seeds_text = "auto";
+    calibrate->add_option("--seeds", cal_seeds_text, "specimen seeds the result is verified on: N in [1, 100], or auto (default): until the standard error of every target is below the tolerance (5-40 seeds)")
+        ->check(CLI::Validator([](std::string& v) { return v == "auto" || CLI::Range(1, 100)(v).empty() ? std::string() : "--seeds: " + v + " is neither auto nor an integer in [1, 100]"; }, "auto|1..100"));
     int cal_fit_seeds = 1;
     calibrate->add_option("--calibration-seeds", cal_fit_seeds, "specimens each iteration runs on, fitting their mean (default 1: the first seed)")->check(CLI::Range(1, 100));
     calibrate->add_option("--dimension", cal_dim, "2 or 3 (default: the scenario's; 2 without one)")->check(CLI::IsMember({2, 3}));
@@ -245,7 +247,7 @@ int main(int argc, char** argv) {
                 }
             }
             copt.dimension = cal_dim;
-            copt.seeds = cal_seeds;
+            copt.seeds = cal_seeds_text == "auto" ? 0 : std::stoi(cal_seeds_text);
             copt.calibration_seeds = cal_fit_seeds;
             copt.tensile_test = cal_tensile == "brazilian" ? rockdem::TensileTestKind::Brazilian : rockdem::TensileTestKind::Direct;
             copt.tolerance = cal_tol;
@@ -259,10 +261,11 @@ int main(int argc, char** argv) {
             std::cout << fmt::format("  k_n = {:.5g}, k_t = {:.5g} (k_t/k_n = {:.4g}), R_n = {:.5g}, R_t = {:.5g} (R_t/R_n = {:.4g}), mu = {:.4g}\n",
                                      p.normal_stiffness, p.shear_stiffness(), p.stiffness_ratio, p.tensile_strength, p.shear_strength(),
                                      p.strength_ratio, p.friction);
-            std::cout << fmt::format("  over {} seeds (mean +- sd): E = {:.4g} +- {:.2g} GPa, nu = {:.3f} +- {:.3f}, sigma_c = {:.4g} +- {:.2g} MPa, sigma_t = {:.4g} +- {:.2g} MPa\n",
-                                     r.per_seed.size(), r.mean.youngs_modulus / 1e9, r.spread.youngs_modulus / 1e9, r.mean.poisson_ratio,
-                                     r.spread.poisson_ratio, r.mean.compressive_strength / 1e6, r.spread.compressive_strength / 1e6,
-                                     r.mean.tensile_strength / 1e6, r.spread.tensile_strength / 1e6);
+            std::cout << fmt::format("  over {} seeds (mean +- standard error): E = {:.4g} +- {:.2g} GPa, nu = {:.3f} +- {:.3f}, sigma_c = {:.4g} +- {:.2g} MPa, sigma_t = {:.4g} +- {:.2g} MPa\n",
+                                     r.per_seed.size(), r.mean.youngs_modulus / 1e9, r.standard_error.youngs_modulus / 1e9, r.mean.poisson_ratio,
+                                     r.standard_error.poisson_ratio, r.mean.compressive_strength / 1e6, r.standard_error.compressive_strength / 1e6,
+                                     r.mean.tensile_strength / 1e6, r.standard_error.tensile_strength / 1e6);
+            std::cout << fmt::format("  {}\n", rockdem::seed_scatter_line(r, cal_tol));
             std::cout << fmt::format("  {} iterations, {} simulated tests, {:.0f} s; {}/calibrated_rock.toml, {}/calibration.json\n",
                                      r.iterations, r.simulated_tests, r.seconds, cal_out, cal_out);
             return r.status == rockdem::CalibrationStatus::Converged ? 0 : 3;

@@ -368,6 +368,33 @@ struct Point {
     int trial = 0;
 };
 
+/// The mean, sample standard deviation and standard error over `r.per_seed`, and per target whether the
+/// standard error is below the tolerance (relative to the target; nu: nu_tol, absolute when nu is a target).
+void seed_statistics(CalibrationResult& r, const CalibrationTargets& T, real tol, real nu_tol) {
+    const std::size_t n = r.per_seed.size();
+    for (auto f : {&MacroProperties::youngs_modulus, &MacroProperties::poisson_ratio, &MacroProperties::compressive_strength,
+                   &MacroProperties::strain_at_peak, &MacroProperties::tensile_strength}) {
+        real mean = 0;
+        for (const auto& m : r.per_seed) mean += m.*f / real(n);
+        real v = 0;
+        for (const auto& m : r.per_seed) v += (m.*f - mean) * (m.*f - mean);
+        r.mean.*f = mean;
+        r.spread.*f = n > 1 ? std::sqrt(v / real(n - 1)) : 0.0;
+        r.standard_error.*f = r.spread.*f / std::sqrt(real(n));
+    }
+    r.scatter.clear();
+    auto add = [&](const char* name, real MacroProperties::*f, real allowed) {
+        // One seed has no spread to go by: it is not taken as within the tolerance.
+        const bool within = n > 1 && r.standard_error.*f < allowed;
+        const int needed = int(std::ceil(std::pow(r.spread.*f / allowed, 2)));
+        r.scatter.push_back({name, within, std::max(needed, 2)});
+    };
+    add("youngs_modulus", &MacroProperties::youngs_modulus, tol * T.youngs_modulus);
+    add("compressive_strength", &MacroProperties::compressive_strength, tol * T.compressive_strength);
+    add("tensile_strength", &MacroProperties::tensile_strength, tol * T.tensile_strength);
+    if (T.poisson_ratio) add("poisson_ratio", &MacroProperties::poisson_ratio, nu_tol);
+}
+
 }  // namespace
 
 const char* status_name(CalibrationStatus s) {
@@ -391,6 +418,18 @@ MacroProperties simulate_macro_properties(const CalibrationOptions& options, con
     return evaluate(pb, parameters, seed, fmt::format("simulate-seed{}", seed)).m;
 }
 
+/// "Standard error below the 5% tolerance: E yes, sigma_c yes, sigma_t no (about 16 seeds would do)."
+std::string seed_scatter_line(const CalibrationResult& r, real tol) {
+    std::string s = fmt::format("Standard error below the {:g}% tolerance:", 100 * tol);
+    for (std::size_t k = 0; k < r.scatter.size(); ++k) {
+        const auto& x = r.scatter[k];
+        const std::string name = x.target == "youngs_modulus" ? "E" : x.target == "compressive_strength" ? "sigma_c"
+                                 : x.target == "tensile_strength" ? "sigma_t" : "nu";
+        s += fmt::format("{} {} {}", k ? "," : "", name, x.within_tolerance ? "yes" : fmt::format("no (about {} seeds would do)", x.seeds_needed));
+    }
+    return s + ".";
+}
+
 nlohmann::json CalibrationResult::to_json(const CalibrationTargets& targets) const {
     nlohmann::json j;
     j["status"] = status_name(status);
@@ -411,6 +450,11 @@ nlohmann::json CalibrationResult::to_json(const CalibrationTargets& targets) con
     j["mean"] = macro_json(mean);
     j["spread"] = macro_json(spread);
     j["spread_note"] = "sample standard deviation over the seeds (0 with one seed)";
+    j["standard_error"] = macro_json(standard_error);
+    j["standard_error_note"] = "standard error of the mean over the seeds: spread / sqrt(seeds)";
+    nlohmann::json sc = nlohmann::json::object();
+    for (const auto& x : scatter) sc[x.target] = {{"standard_error_below_tolerance", x.within_tolerance}, {"seeds_needed", x.seeds_needed}};
+    j["seed_scatter"] = sc;
     nlohmann::json tr = nlohmann::json::array();
     for (const auto& t : trials) {
         nlohmann::json x = {{"index", t.index}, {"iteration", t.iteration}, {"purpose", t.purpose}, {"seed", t.seed},
@@ -436,11 +480,16 @@ std::string calibrated_rock_toml(const CalibrationOptions& options, const Calibr
                      options.tensile_test == TensileTestKind::Brazilian ? "Brazilian test" : "direct tension",
                      targets.poisson_ratio ? fmt::format(", nu = {:.3g}", *targets.poisson_ratio) : std::string());
     s += fmt::format("# Status: {}. {}\n", status_name(r.status), r.message);
-    s += fmt::format("# Over {} specimen seeds (mean +- standard deviation): E = {:.4g} +- {:.2g} GPa, nu = {:.3f} +- {:.3f},\n",
-                     r.per_seed.size(), r.mean.youngs_modulus / 1e9, r.spread.youngs_modulus / 1e9, r.mean.poisson_ratio,
-                     r.spread.poisson_ratio);
-    s += fmt::format("#   sigma_c = {:.4g} +- {:.2g} MPa, sigma_t = {:.4g} +- {:.2g} MPa.\n", r.mean.compressive_strength / 1e6,
-                     r.spread.compressive_strength / 1e6, r.mean.tensile_strength / 1e6, r.spread.tensile_strength / 1e6);
+    auto figure = [](real mean, real se, real sd, const char* unit, real scale) {
+        return fmt::format("{:.4g} +- {:.2g}{} (sd {:.2g})", mean / scale, se / scale, unit, sd / scale);
+    };
+    s += fmt::format("# Over {} specimen seeds (mean +- standard error, sd: standard deviation): E = {}, nu = {},\n", r.per_seed.size(),
+                     figure(r.mean.youngs_modulus, r.standard_error.youngs_modulus, r.spread.youngs_modulus, " GPa", 1e9),
+                     figure(r.mean.poisson_ratio, r.standard_error.poisson_ratio, r.spread.poisson_ratio, "", 1));
+    s += fmt::format("#   sigma_c = {}, sigma_t = {}.\n",
+                     figure(r.mean.compressive_strength, r.standard_error.compressive_strength, r.spread.compressive_strength, " MPa", 1e6),
+                     figure(r.mean.tensile_strength, r.standard_error.tensile_strength, r.spread.tensile_strength, " MPa", 1e6));
+    s += fmt::format("# {}\n", seed_scatter_line(r, options.tolerance));
     s += "# These hold for the specimen the calibration ran on (particle sizes, packing, bonding gap): keep them.\n\n";
     // The rock material as given in the starting scenario.
     for (auto& m : *pb.root["materials"].as_array()) {
@@ -471,7 +520,7 @@ CalibrationResult calibrate(const CalibrationTargets& T, const CalibrationOption
         throw InputError("", "targets", "E, sigma_c and sigma_t must all be given and > 0 (SI units: Pa)");
     if (T.poisson_ratio && !(*T.poisson_ratio > -1 && *T.poisson_ratio < 1))
         throw InputError("", "--poisson-ratio", fmt::format("{:g} is outside (-1, 1)", *T.poisson_ratio));
-    if (options.seeds < 1) throw InputError("", "--seeds", "needs at least 1 seed");
+    if (options.seeds < 0) throw InputError("", "--seeds", "needs at least 1 seed (0: auto)");
     if (options.max_iterations < 1) throw InputError("", "--max-iterations", "needs at least 1 iteration");
     if (!(options.tolerance > 0 && options.tolerance < 1)) throw InputError("", "--tolerance", "must be in (0, 1)");
     const Problem pb = make_problem(options);
@@ -774,8 +823,11 @@ CalibrationResult calibrate(const CalibrationTargets& T, const CalibrationOption
     }
     say(fmt::format("{}: {}", status_name(res.status), res.message));
 
-    // The calibrated parameters over the specimen seeds.
-    for (int s = 0; s < options.seeds; ++s) {
+    // The calibrated parameters over the specimen seeds: a fixed number, or (auto) until the standard error
+    // of every target's mean is below its tolerance.
+    const bool auto_seeds = options.seeds == 0;
+    const int max_seeds = auto_seeds ? std::max(kAutoSeedsMax, fit_seeds) : options.seeds;
+    for (int s = 0; s < max_seeds; ++s) {
         const long seed = seed0 + s;
         MacroProperties m;
         bool reused = false;
@@ -790,18 +842,15 @@ CalibrationResult calibrate(const CalibrationTargets& T, const CalibrationOption
         }
         res.per_seed.push_back(m);
         res.seeds.push_back(seed);
+        seed_statistics(res, T, tol, nu_tol);
+        if (auto_seeds && s + 1 >= std::max(kAutoSeedsMin, fit_seeds) &&
+            std::all_of(res.scatter.begin(), res.scatter.end(), [](const auto& x) { return x.within_tolerance; }))
+            break;
     }
-    const std::size_t n = res.per_seed.size();
-    auto stat = [&](real MacroProperties::*f, real& mean, real& sd) {
-        mean = 0;
-        for (const auto& m : res.per_seed) mean += m.*f / real(n);
-        real v = 0;
-        for (const auto& m : res.per_seed) v += (m.*f - mean) * (m.*f - mean);
-        sd = n > 1 ? std::sqrt(v / real(n - 1)) : 0.0;
-    };
-    for (auto f : {&MacroProperties::youngs_modulus, &MacroProperties::poisson_ratio, &MacroProperties::compressive_strength,
-                   &MacroProperties::strain_at_peak, &MacroProperties::tensile_strength})
-        stat(f, res.mean.*f, res.spread.*f);
+    for (const auto& x : res.scatter)
+        if (!x.within_tolerance)
+            say(fmt::format("the standard error of {} over {} seeds is above the tolerance: about {} seeds would bring it below",
+                            x.target, res.seeds.size(), x.seeds_needed));
     res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
     std::ofstream(fs::path(options.out_dir) / "calibrated_rock.toml") << calibrated_rock_toml(options, T, res);

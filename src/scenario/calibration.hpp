@@ -25,7 +25,8 @@
 // the failure is tension-controlled; PC2004), or a nu outside what k_t/k_n gives. Then it still writes the
 // best compromise (the reachable ratio nearest to the target, with E and the strength level matched).
 // The iterations are capped; the calibrated parameters are then run on `seeds` specimens (seed, seed+1,
-// ...) and the macro properties are reported as mean and spread.
+// ...), by default as many as it takes for the standard error of every target's mean to fall below the
+// tolerance, and the macro properties are reported as mean, spread and standard error.
 #pragma once
 
 #include <functional>
@@ -69,6 +70,9 @@ struct MacroProperties {
     real tensile_strength = 0;      ///< [Pa]
 };
 
+/// The bounds of the verification seeds that `seeds = 0` (auto) runs.
+constexpr int kAutoSeedsMin = 5, kAutoSeedsMax = 40;
+
 struct CalibrationOptions {
     /// The starting scenario (TOML): [specimen], [[materials]] and [[interactions]] (with the rock-rock pair of
     /// the specimen's material, bond strengths > 0); [simulation] and [scenario] are optional (loading_speed,
@@ -76,7 +80,10 @@ struct CalibrationOptions {
     std::string scenario_text;
     std::string scenario_file;   ///< its path, for includes and relative file names ("" for built-in text)
     int dimension = 0;           ///< 2 or 3; 0: the scenario's. A value that contradicts the scenario is an error.
-    int seeds = 3;               ///< specimens the result is verified on (seed, seed+1, ...)
+    /// Specimens the result is verified on (seed, seed+1, ...). 0 (default, `--seeds auto`): as many as it
+    /// takes for the standard error of the mean of every target to be below the tolerance (of the target),
+    /// from kAutoSeedsMin up to kAutoSeedsMax.
+    int seeds = 0;
     /// Specimens each iteration is run on (the first ones of the verification seeds); the iteration fits the
     /// mean of their macro properties. 1 (default): calibrate on the first specimen alone, which is cheap but
     /// carries that specimen's own deviation (a few % in 2D at 2100 discs, up to 10% in a small 3D box).
@@ -111,6 +118,15 @@ struct CalibrationResult {
     std::vector<MacroProperties> per_seed;  ///< the verification, seed by seed (the first: the calibration specimen)
     std::vector<long> seeds;
     MacroProperties mean, spread;      ///< over the seeds; spread = sample standard deviation
+    MacroProperties standard_error;    ///< of the mean over the seeds: spread / sqrt(seeds)
+    /// Per target ("youngs_modulus", "compressive_strength", "tensile_strength", "poisson_ratio" when it is
+    /// one): whether the standard error of the mean is below the tolerance, and the seeds it would take.
+    struct SeedScatter {
+        std::string target;
+        bool within_tolerance = false;
+        int seeds_needed = 0;  ///< (spread / tolerance)^2, rounded up
+    };
+    std::vector<SeedScatter> scatter;
     int iterations = 0;
     int simulated_tests = 0;
     double seconds = 0;
@@ -140,5 +156,9 @@ std::string calibrated_rock_toml(const CalibrationOptions& options, const Calibr
                                  const CalibrationResult& result);
 
 const char* status_name(CalibrationStatus s);
+
+/// One line: for each target, whether the standard error over the seeds is below the tolerance, and else
+/// about how many seeds would bring it below.
+std::string seed_scatter_line(const CalibrationResult& result, real tolerance);
 
 }  // namespace rockdem
