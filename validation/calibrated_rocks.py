@@ -7,8 +7,8 @@ sample standard deviation and the standard error (sd / sqrt(N)) of each, and che
 
     # Built-in lab tests, seeds 1-20 (mean +- standard error): E = ... +- ... GPa, sigma_c = ... +- ... MPa, sigma_t = ... +- ... MPa
 
-of the rock's header: each figure must agree within 3 combined standard errors (the stated and the measured
-one). Exit status 1 if one does not. Figures in docs/calibration.md.
+of the rock's header: each figure must agree within 2 combined standard errors (the stated and the measured
+one; 95%). Exit status 1 if one does not, or if the line is missing. Figures in docs/calibration.md.
 
     python3 validation/calibrated_rocks.py [--seeds 20] [--rockdem build/rockdem] [--out /tmp/rockdem-calibrated-rocks]
                                            [--brazilian-fraction F] [ROCK.toml ...]
@@ -80,6 +80,9 @@ for rock in rocks:
         print(f"| {s} | {r['E']/1e9:.3f} | {r['nu']:.3f} | {r['sigma_c']/1e6:.2f} | {r['sigma_t']/1e6:.2f} |")
     want = stated(rock)
     print()
+    if not want:
+        print("no '# Built-in lab tests ...' line with E, sigma_c and sigma_t in the header: nothing to check against")
+        failed = True
     for key, unit, scale in (("E", "GPa", 1e9), ("nu", "", 1), ("sigma_c", "MPa", 1e6), ("sigma_t", "MPa", 1e6)):
         v = [r[key] for r in rows]
         mean = statistics.mean(v)
@@ -88,8 +91,9 @@ for rock in rocks:
         line = f"{key} = {mean/scale:.4g} +- {se/scale:.2g} {unit} (standard error; sd {sd/scale:.2g}, {100*sd/abs(mean):.1f}%)"
         if key in want:
             m0, se0 = want[key]
-            ok = abs(mean - m0) <= 3 * math.hypot(se, se0)
-            line += f"; stated {m0/scale:.4g} +- {se0/scale:.2g}: {'agrees' if ok else 'DIFFERS'}"
+            z = abs(mean - m0) / max(math.hypot(se, se0), 1e-300)
+            ok = z <= 2
+            line += f"; stated {m0/scale:.4g} +- {se0/scale:.2g}: {z:.1f} SE apart, {'agrees' if ok else 'DIFFERS'}"
             failed |= not ok
         print(line)
     print()

@@ -144,7 +144,7 @@ int main(int argc, char** argv) {
     calibrate->add_option("--tensile-test", cal_tensile, "test giving sigma_t: direct (default, as the paper) or brazilian (2D)")->check(CLI::IsMember({"direct", "brazilian"}));
     std::string cal_seeds_text = "auto";
     calibrate->add_option("--seeds", cal_seeds_text, "specimen seeds the result is verified on: N in [1, 100], or auto (default): until the standard error of every target is below the tolerance (5-40 seeds)")
-        ->check(CLI::Validator([](std::string& v) { return v == "auto" || CLI::Range(1, 100)(v).empty() ? std::string() : "--seeds: " + v + " is neither auto nor an integer in [1, 100]"; }, "auto|1..100"));
+        ->check(CLI::Validator([](std::string& v) { return v == "auto" || CLI::Range(1, 100)(v).empty() ? std::string() : "'" + v + "' is neither auto nor an integer in [1, 100]"; }, "auto|1..100"));
     int cal_fit_seeds = 1;
     calibrate->add_option("--calibration-seeds", cal_fit_seeds, "specimens each iteration runs on, fitting their mean (default 1: the first seed)")->check(CLI::Range(1, 100));
     calibrate->add_option("--dimension", cal_dim, "2 or 3 (default: the scenario's; 2 without one)")->check(CLI::IsMember({2, 3}));

@@ -52,3 +52,10 @@ foreach(_steps 300 1)
                    -DOUT=${_cli_out}/stepping_time_${_steps} -DSTEPS=${_steps} -P ${_cli_dir}/check_stepping_time.cmake)
   set_tests_properties(cli.stepping_time_${_steps} PROPERTIES LABELS cli TIMEOUT 60)
 endforeach()
+
+# `rockdem calibrate --seeds`: auto or an integer in [1, 100]; 0 is refused before anything runs.
+add_test(NAME cli.calibrate_seeds_refused
+         COMMAND $<TARGET_FILE:rockdem> calibrate --youngs-modulus 14e9 --compressive-strength 60e6 --tensile-strength 10e6
+                 --seeds 0 --out ${_cli_out}/calibrate_seeds_refused)
+set_tests_properties(cli.calibrate_seeds_refused PROPERTIES LABELS cli TIMEOUT 60
+                     PASS_REGULAR_EXPRESSION "--seeds: '0' is neither auto nor an integer in \\[1, 100\\]")

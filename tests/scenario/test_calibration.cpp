@@ -9,6 +9,8 @@
 #include <fstream>
 #include <string>
 
+#include <fmt/format.h>
+
 #include "io/scenario_file.hpp"
 #include "scenario/calibration.hpp"
 
@@ -134,6 +136,55 @@ TEST(Calibration, UnreachableStrengthRatioSaysCannotReach) {
     EXPECT_LE(r.iterations, 6);
     // The compromise matches E and the strength level sqrt(sigma_c sigma_t) on the calibration specimen.
     EXPECT_NEAR(r.on_calibration_specimen.youngs_modulus / t.youngs_modulus, 1.0, 0.1);
+}
+
+// --seeds auto: the verification runs seeds until the standard error of every target's mean is below the
+// tolerance (at least kAutoSeedsMin), and reports mean, spread and standard error = spread / sqrt(seeds).
+TEST(Calibration, AutoSeedsRunUntilTheStandardErrorIsBelowTheTolerance) {
+    CalibrationOptions o = small_options("auto_seeds");
+    const MacroProperties m = simulate_macro_properties(o, known(), 1);
+    CalibrationTargets t;
+    t.youngs_modulus = m.youngs_modulus;
+    t.compressive_strength = m.compressive_strength;
+    t.tensile_strength = m.tensile_strength;
+    o.seeds = 0;  // auto
+    o.max_iterations = 1;
+    // Specimens of 145 discs scatter by 20-35% (sd) from seed to seed; at 40% a few seeds do.
+    const real tol = 0.4;
+    o.tolerance = tol;
+    const CalibrationResult r = calibrate(t, o);
+    const int n = int(r.seeds.size());
+    ASSERT_GE(n, kAutoSeedsMin);
+    ASSERT_LT(n, kAutoSeedsMax);  // this specimen's scatter needs fewer
+    ASSERT_EQ(r.scatter.size(), 3u);
+    for (const auto& x : r.scatter) {
+        EXPECT_TRUE(x.within_tolerance) << x.target;
+        EXPECT_LE(x.seeds_needed, n) << x.target;
+    }
+    EXPECT_LT(r.standard_error.tensile_strength, tol * t.tensile_strength);
+    EXPECT_NEAR(r.standard_error.tensile_strength, r.spread.tensile_strength / std::sqrt(real(n)), 1e-9 * t.tensile_strength);
+    EXPECT_GT(r.spread.tensile_strength, 0);
+    std::ifstream in(std::filesystem::path(o.out_dir) / "calibration.json");
+    const nlohmann::json j = nlohmann::json::parse(in);
+    EXPECT_EQ(j["seeds"].size(), std::size_t(n));
+    EXPECT_TRUE(j["seed_scatter"]["tensile_strength"]["standard_error_below_tolerance"].get<bool>());
+    EXPECT_NEAR(j["standard_error"]["youngs_modulus"].get<double>(), r.standard_error.youngs_modulus, 1e-6 * t.youngs_modulus);
+    std::ifstream rock(std::filesystem::path(o.out_dir) / "calibrated_rock.toml");
+    const std::string text((std::istreambuf_iterator<char>(rock)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find(fmt::format("# Over {} specimen seeds (mean +- standard error", n)), std::string::npos) << text;
+    EXPECT_NE(text.find("# Standard error below the 40% tolerance: E yes, sigma_c yes, sigma_t yes."), std::string::npos) << text;
+
+    // A fixed count too small for the scatter says so, with the seeds it would take.
+    o.seeds = 2;
+    o.tolerance = 0.05;
+    o.out_dir += "_two";
+    const CalibrationResult two = calibrate(t, o);
+    ASSERT_EQ(two.seeds.size(), 2u);
+    ASSERT_EQ(two.scatter.size(), 3u);
+    EXPECT_EQ(two.scatter[2].target, "tensile_strength");
+    EXPECT_EQ(two.scatter[2].seeds_needed,
+              std::max(2, int(std::ceil(std::pow(two.spread.tensile_strength / (o.tolerance * t.tensile_strength), 2)))));
+    EXPECT_EQ(two.scatter[2].within_tolerance, two.standard_error.tensile_strength < o.tolerance * t.tensile_strength);
 }
 
 TEST(Calibration, ContradictoryInputIsAnError) {
