@@ -164,6 +164,7 @@ TEST(Calibration, AutoSeedsRunUntilTheStandardErrorIsBelowTheTolerance) {
     EXPECT_LT(r.standard_error.tensile_strength, tol * t.tensile_strength);
     EXPECT_NEAR(r.standard_error.tensile_strength, r.spread.tensile_strength / std::sqrt(real(n)), 1e-9 * t.tensile_strength);
     EXPECT_GT(r.spread.tensile_strength, 0);
+    EXPECT_EQ(r.simulated_tests, 2 * int(r.trials.size()));  // one iteration and n - 1 verification seeds, 2 tests each
     std::ifstream in(std::filesystem::path(o.out_dir) / "calibration.json");
     const nlohmann::json j = nlohmann::json::parse(in);
     EXPECT_EQ(j["seeds"].size(), std::size_t(n));
