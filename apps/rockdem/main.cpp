@@ -98,6 +98,10 @@ int main(int argc, char** argv) {
     run->add_flag("--quiet", quiet, "No progress output");
     long checkpoint_every = -1;
     std::string restart_file;
+    long stop_after_steps = -1;
+    run->add_option("--stop-after-steps", stop_after_steps,
+                    "Stop after N steps, writing the outputs as at the end (summary.json status \"stopped\"): a quick check")
+        ->check(CLI::NonNegativeNumber);
     run->add_option("--checkpoint-every", checkpoint_every,
                     "Write the full state to OUT/checkpoint.bin every N steps (default: simulation.checkpoint_interval; 0: never)")
         ->check(CLI::NonNegativeNumber);
@@ -301,6 +305,7 @@ int main(int argc, char** argv) {
             opt.quiet = quiet;
             opt.checkpoint_every = checkpoint_every;
             opt.restart_file = restart_file;
+            opt.stop_after_steps = stop_after_steps;
             std::signal(SIGINT, on_interrupt);
             opt.stop_requested = [] { return g_stop.load(); };
             if (!quiet) opt.progress = ProgressReporter(isatty(STDERR_FILENO) != 0);

@@ -236,7 +236,7 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
     // End of this run's first step (it builds the neighbour list): the steps after it are the steady stepping.
     auto first_step_end = start;
     std::string failure;
-    bool interrupted = false;
+    bool interrupted = false, stopped = false;
     bool checkpointed = false;
     long done = loop.steps_done;
     const long done_at_start = done;
@@ -252,6 +252,10 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
                     save_checkpoint();
                     checkpointed = true;
                 }
+                break;
+            }
+            if (opt.stop_after_steps >= 0 && done - done_at_start >= opt.stop_after_steps) {
+                stopped = true;
                 break;
             }
             if (experiment) experiment->before_step(world);
@@ -367,7 +371,7 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
     s["notices"] = world.notices;
     if (restarted) s["restarted_from"] = {{"file", opt.restart_file}, {"step", done_at_start}};
     if (checkpointed) s["checkpoint"] = {{"file", checkpoint_path}, {"step", loop.steps_done}, {"every", checkpoint_every}};
-    s["status"] = !failure.empty() ? "failed" : interrupted ? "interrupted" : "completed";
+    s["status"] = !failure.empty() ? "failed" : interrupted ? "interrupted" : stopped ? "stopped" : "completed";
     if (!failure.empty()) s["error"] = failure;
     std::ofstream(dir + "summary.json") << s.dump(2) << '\n';
     if (!failure.empty()) throw RunError(failure + " (outputs so far are in " + opt.out_dir + ")");

@@ -21,6 +21,9 @@ struct RunOptions {
     /// Steps between checkpoints written to out_dir/checkpoint.bin; -1: the scenario's
     /// simulation.checkpoint_interval; 0: none.
     long checkpoint_every = -1;
+    /// Stop after this many steps of this run (-1: run to the scenario's end); the outputs are written as at
+    /// the end, and summary.json's status is "stopped": a quick check of a scenario, or a part of a long run.
+    long stop_after_steps = -1;
     /// Continue from this checkpoint (io/checkpoint.hpp) instead of the scenario's initial state; the scenario
     /// must be the one the checkpoint was written for. history.csv keeps its rows up to the checkpoint's step.
     std::string restart_file;

@@ -3,6 +3,7 @@
 #    first line `# expect: <regex>` describes (label cli).
 #  - smoke.example.<name>: every examples/*.toml runs to completion and writes its four outputs (label smoke).
 #  - smoke.bond_tension_crack_log: the single-bond example breaks exactly once, in tension, at step 715.
+#  - cli.stop_after_steps: `run --stop-after-steps N` makes exactly N steps and ends with status "stopped".
 set(_cli_dir ${CMAKE_CURRENT_LIST_DIR})
 set(_cli_out ${PROJECT_BINARY_DIR}/test_runs)
 
@@ -52,3 +53,9 @@ foreach(_steps 300 1)
                    -DOUT=${_cli_out}/stepping_time_${_steps} -DSTEPS=${_steps} -P ${_cli_dir}/check_stepping_time.cmake)
   set_tests_properties(cli.stepping_time_${_steps} PROPERTIES LABELS cli TIMEOUT 60)
 endforeach()
+
+# `rockdem run --stop-after-steps N`: exactly N steps, exit code 0, status "stopped".
+add_test(NAME cli.stop_after_steps
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rockdem> -DSCENARIO=${PROJECT_SOURCE_DIR}/examples/bond_tension.toml
+                 -DOUT=${_cli_out}/stop_after_steps -P ${_cli_dir}/check_stop_after_steps.cmake)
+set_tests_properties(cli.stop_after_steps PROPERTIES LABELS cli TIMEOUT 60)
