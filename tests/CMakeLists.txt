@@ -71,3 +71,11 @@ add_test(NAME cli.unstable_run
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rockdem> -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/cli/unstable_time_step.toml
                  -DOUT=${PROJECT_BINARY_DIR}/test_runs/unstable_run -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_unstable.cmake)
 set_tests_properties(cli.checkpoint_restart cli.unstable_run PROPERTIES LABELS cli TIMEOUT 120)
+
+# The fuzzer of every input rockdem reads (tests/fuzz/fuzz_inputs.py): 1000 seeded mutations of scenario, specimen
+# CSV, STL and checkpoint files, each run by the program; no crash, no hang over 20 s, no escaped exception, and
+# every input made invalid refused with exit code 2 (label fuzz).
+add_test(NAME fuzz.inputs
+         COMMAND ${ROCKDEM_VTK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_inputs.py --rockdem $<TARGET_FILE:rockdem>
+                 --examples ${PROJECT_SOURCE_DIR}/examples --seed 1 --cases 1000 --timeout 20 --jobs 2)
+set_tests_properties(fuzz.inputs PROPERTIES LABELS fuzz TIMEOUT 1200)
