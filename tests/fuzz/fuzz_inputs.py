@@ -436,7 +436,8 @@ def run_case(exe, work, index, case, timeout):
     argv = [exe, "run", "case.toml", "--out", "out", "--quiet", "--threads", "1", "--stop-after-steps", str(STEPS)]
     if case.restart:
         argv += ["--restart", case.restart]
-    env = dict(os.environ, OMP_NUM_THREADS="1")
+    # One thread, and a wait policy given, so that rockdem does not start itself again to set one.
+    env = dict(os.environ, OMP_NUM_THREADS="1", OMP_WAIT_POLICY="passive")
     start = time.monotonic()
     try:
         p = subprocess.run(argv, cwd=folder, capture_output=True, timeout=timeout, env=env)
