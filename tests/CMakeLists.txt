@@ -78,3 +78,11 @@ add_test(NAME cli.restart_setup
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rockdem> -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/cli/restart_prescribed.toml
                  -DOUT=${PROJECT_BINARY_DIR}/test_runs/restart_setup -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_restart_setup.cmake)
 set_tests_properties(cli.checkpoint_restart cli.unstable_run cli.restart_setup PROPERTIES LABELS cli TIMEOUT 120)
+
+# The fuzzer of every input rockdem reads (tests/fuzz/fuzz_inputs.py): 1000 seeded mutations of scenario, specimen
+# CSV, STL and checkpoint files, each run by the program; no crash, no hang over 20 s, no escaped exception, and
+# every input made invalid refused with exit code 2 (label fuzz).
+add_test(NAME fuzz.inputs
+         COMMAND ${ROCKDEM_VTK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_inputs.py --rockdem $<TARGET_FILE:rockdem>
+                 --examples ${PROJECT_SOURCE_DIR}/examples --seed 1 --cases 1000 --timeout 20 --jobs 2)
+set_tests_properties(fuzz.inputs PROPERTIES LABELS fuzz TIMEOUT 1200)
