@@ -126,15 +126,6 @@ inline std::array<real, 4> rotate_quaternion(const std::array<real, 4>& q, const
     return {a[0], a[1], b[0], b[1]};
 }
 
-/// The rotation of particle p (material mat) under its resultant moment t: damping (16), Eqs. (7)-(8).
-template <int D>
-[[gnu::always_inline]] inline Spin<D> angular_velocity_after(const GatherArrays<D>& a, Index p, const Material& mat,
-                                                             const Spin<D>& t, const Spin<D>& w_old) {
-    const Spin<D> t_damp = damping_force(a.damping_form, mat.rotational_damping, t, w_old);  // Eq. (16)
-    const Spin<D> angular_acceleration = (t + t_damp) * a.inverse_inertia[p];               // Eq. (7)
-    return w_old + angular_acceleration * a.dt;                                             // Eq. (8)
-}
-
 /// Particle p under its resultant f and t: damping (15)-(16), then the central differences (4)-(9).
 template <int D>
 [[gnu::always_inline]] inline void integrate_particle(const GatherArrays<D>& a, Index p, const Vec<D>& f,
@@ -151,18 +142,18 @@ template <int D>
         case Constraint::PrescribedVelocity:
             v_new = a.prescribed_velocity[p];
             break;
-        case Constraint::Free: {
+        default: {  // Constraint::Free, and Pinned: 1/m = 0 (World::compute_inverse_masses), so v stays 0, x where it is
             const Material& mat = a.material[a.material_of[p]];
             const Vec<D> f_damp = damping_force(a.damping_form, mat.translational_damping, f, v_old);  // Eq. (16)
             const Vec<D> acceleration = (f + f_damp) * a.inverse_mass[p];                            // Eqs. (4), (15)
             v_new = v_old + acceleration * dt;                                                       // Eq. (5)
-            if (!a.rotation_locked[p]) w_new = angular_velocity_after(a, p, mat, t, w_old);
+            if (!a.rotation_locked[p]) {
+                const Spin<D> t_damp = damping_force(a.damping_form, mat.rotational_damping, t, w_old);  // Eq. (16)
+                const Spin<D> angular_acceleration = (t + t_damp) * a.inverse_inertia[p];               // Eq. (7)
+                w_new = w_old + angular_acceleration * dt;                                              // Eq. (8)
+            }
             break;
         }
-        case Constraint::Pinned:  // the centre stays; the rotation as for a free particle
-            v_new = Vec<D>{};
-            if (!a.rotation_locked[p]) w_new = angular_velocity_after(a, p, a.material[a.material_of[p]], t, w_old);
-            break;
     }
     a.velocity[p] = v_new;
     a.angular_velocity[p] = w_new;

@@ -607,13 +607,17 @@ void World<D>::compute_clearances() {
 }
 
 // 1/m and 1/I, once: the integration multiplies by them, as a division by m would (Vec / s is
-// Vec * (1 / s)), so the bits are those of dividing in every step.
+// Vec * (1 / s)), so the bits are those of dividing in every step. A pinned particle integrates as a free
+// one with 1/m = 0: no force accelerates its centre, so its velocity stays 0 and its position exactly where it
+// is, while it turns by Eqs. (7)-(8).
 template <int D>
 void World<D>::compute_inverse_masses() {
     const std::size_t n = std::size_t(particles.size());
     inverse_mass_.resize(n), inverse_inertia_.resize(n);
-    for (std::size_t p = 0; p < n; ++p)
-        inverse_mass_[p] = 1.0 / particles.mass[p], inverse_inertia_[p] = 1.0 / particles.inertia[p];
+    for (std::size_t p = 0; p < n; ++p) {
+        inverse_mass_[p] = particles.constraint[p] == Constraint::Pinned ? 0.0 : 1.0 / particles.mass[p];
+        inverse_inertia_[p] = 1.0 / particles.inertia[p];
+    }
 }
 
 template <int D>
