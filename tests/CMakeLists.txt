@@ -4,6 +4,7 @@ include(GoogleTest)
 # One test program, mirroring src/. Each file holds the exact-answer tests of one part of the method.
 add_executable(rockdem_tests
   core/test_vec.cpp
+  core/test_threads.cpp
   engine/test_integrator.cpp          # P1
   contact/test_collisions.cpp         # P2, P4
   engine/test_friction_rolling.cpp    # P5, P6

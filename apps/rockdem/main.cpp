@@ -67,7 +67,7 @@ private:
 }  // namespace
 
 int main(int argc, char** argv) {
-    rockdem::apply_default_wait_policy(argv);  // may start the program again, once, with OMP_WAIT_POLICY=passive
+    rockdem::apply_default_wait_policy(argc, argv);  // on a busy machine: starts again, once, with OMP_WAIT_POLICY=passive
     CLI::App app{"rockdem: discrete element simulation of rock cutting (bonded discs in 2D, spheres in 3D)"};
     app.set_version_flag("--version", std::string("rockdem ") + ROCKDEM_VERSION);
     app.require_subcommand(1);

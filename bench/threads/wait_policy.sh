@@ -13,7 +13,7 @@
 #                        300000 is what libgomp spins when nothing is set)
 #     --policies "P ..."  instead of the list below: default, OMP_WAIT_POLICY=..., GOMP_SPINCOUNT=...
 #     --out DIR          scratch folder (default /tmp/rockdem_wait_policy)
-# Policies timed: rockdem's default (nothing set), OMP_WAIT_POLICY=active, OMP_WAIT_POLICY=passive and each
+# Policies timed: rockdem's choice by the load at start (nothing set), OMP_WAIT_POLICY=active, OMP_WAIT_POLICY=passive and each
 # GOMP_SPINCOUNT. Results go to stdout as a Markdown table; the load average is printed before and after.
 set -euo pipefail
 

@@ -67,7 +67,7 @@ add_test(NAME cli.output_folder
                  -DOUT=${_cli_out}/output_folder -P ${_cli_dir}/check_output_folder.cmake)
 set_tests_properties(cli.output_folder PROPERTIES LABELS cli TIMEOUT 120)
 
-# The OpenMP wait policy in effect: rockdem's default unless the user sets one (libgomp builds only).
+# The OpenMP wait policy in effect: rockdem's choice (by the load at start) unless the user sets one (libgomp builds only).
 if(ROCKDEM_OPENMP AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
   add_test(NAME cli.wait_policy
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rockdem> -DSCENARIO=${PROJECT_SOURCE_DIR}/examples/bond_tension.toml
