@@ -92,7 +92,7 @@ ContactList<D> read_list(CheckpointReader& in, const char* what, const World<D>&
         if (c.state[k] > (kBonded | kFresh | kTouching))
             in.refuse(f.state, "contact", e, fmt::format("state bits {} are outside [0, 7]", int(c.state[k])));
         in.check(c.bond_length[k], f.bond_length, "contact", e,
-                 c.bonded(k) ? R::Range{0, R::kMaxMagnitude, "m", true} : R::Range{0, R::kMaxMagnitude, "m"});
+                 c.bonded(k) ? R::Range{0, kMaxMagnitude, "m", true} : R::Range{0, kMaxMagnitude, "m"});
         in.check(c.bond_strength_factor[k], f.bond_strength_factor, "contact", e, R::non_negative(""));
         in.check_components(c.shear_displacement[k], f.shear_displacement, "contact", e, R::finite("m"));
         in.check(c.normal_force[k], f.normal_force, "contact", e, R::finite(D == 2 ? "N/m" : "N"));
@@ -188,7 +188,7 @@ struct CheckpointAccess {
         in.check_each(p.position, "particles.position", "particle", R::magnitude("m"));
         in.check_each(p.velocity, "particles.velocity", "particle", R::magnitude("m/s"));
         in.check_each(p.angular_velocity, "particles.angular_velocity", "particle", R::finite("rad/s"));
-        in.check_each(p.radius, "particles.radius", "particle", R::Range{0, R::kMaxMagnitude, "m", true});
+        in.check_each(p.radius, "particles.radius", "particle", R::Range{0, kMaxMagnitude, "m", true});
         in.check_each(p.mass, "particles.mass", "particle", R::positive(D == 2 ? "kg/m" : "kg"));
         in.check_each(p.inertia, "particles.inertia", "particle", R::positive(D == 2 ? "kg m^2/m" : "kg m^2"));
         in.check_each(p.prescribed_velocity, "particles.prescribed_velocity", "particle", R::magnitude("m/s"));
@@ -216,20 +216,27 @@ struct CheckpointAccess {
             // What the set-up fixes: the same as the scenario's particle of the same input number.
             const Index s = scenario_index[std::size_t(p.id[k])];
             const auto& sp = scenario.particles;
-            auto same = [&](bool equal, const char* field, const std::string& mine, const std::string& theirs) {
-                if (!equal)
-                    in.refuse(field, "particle", k, fmt::format("{} where the scenario's particle {} (input number) has {}", mine, p.id[k], theirs));
+            // The texts of a difference are made only where there is one (this runs for every particle).
+            auto same = [&](const auto& mine, const auto& theirs, const char* field, const char* format) {
+                if (!(mine == theirs))
+                    in.refuse(field, "particle", k,
+                              fmt::format("{} where the scenario's particle {} (input number) has {}",
+                                          fmt::format(fmt::runtime(format), mine), p.id[k], fmt::format(fmt::runtime(format), theirs)));
             };
-            same(p.radius[k] == sp.radius[s], "particles.radius", fmt::format("{:g} m", p.radius[k]), fmt::format("{:g} m", sp.radius[s]));
-            same(p.mass[k] == sp.mass[s], "particles.mass", fmt::format("{:g}", p.mass[k]), fmt::format("{:g}", sp.mass[s]));
-            same(p.inertia[k] == sp.inertia[s], "particles.inertia", fmt::format("{:g}", p.inertia[k]), fmt::format("{:g}", sp.inertia[s]));
-            same(p.material[k] == sp.material[s], "particles.material", fmt::format("material {}", p.material[k]), fmt::format("{}", sp.material[s]));
-            same(p.constraint[k] == sp.constraint[s], "particles.constraint", fmt::format("constraint {}", int(p.constraint[k])),
-                 fmt::format("{}", int(sp.constraint[s])));
-            same(p.rotation_locked[k] == sp.rotation_locked[s], "particles.rotation_locked", fmt::format("{}", int(p.rotation_locked[k])),
-                 fmt::format("{}", int(sp.rotation_locked[s])));
-            same(p.initial_position[k] == sp.initial_position[s], "particles.initial_position", "another initial position",
-                 "another");
+            same(p.radius[k], sp.radius[s], "particles.radius", "{:g} m");
+            same(p.mass[k], sp.mass[s], "particles.mass", "{:g}");
+            same(p.inertia[k], sp.inertia[s], "particles.inertia", "{:g}");
+            if (p.material[k] != sp.material[s])
+                in.refuse("particles.material", "particle", k,
+                          fmt::format("material {} where the scenario's particle {} (input number) has {}", p.material[k], p.id[k], sp.material[s]));
+            if (p.constraint[k] != sp.constraint[s])
+                in.refuse("particles.constraint", "particle", k,
+                          fmt::format("constraint {} where the scenario's particle {} (input number) has {}", int(p.constraint[k]), p.id[k],
+                                      int(sp.constraint[s])));
+            same(int(p.rotation_locked[k]), int(sp.rotation_locked[s]), "particles.rotation_locked", "{}");
+            if (!(p.initial_position[k] == sp.initial_position[s]))
+                in.refuse("particles.initial_position", "particle", k,
+                          fmt::format("another initial position where the scenario's particle {} (input number) has another", p.id[k]));
         }
         w.renumber_count_ = long(in.value<std::int64_t>());
         w.last_renumber_step_ = long(in.value<std::int64_t>());
@@ -279,7 +286,7 @@ struct CheckpointAccess {
             in.check_components(wall.centre, "walls.centre", "wall", e, R::magnitude("m"));
             in.check_components(wall.force, "walls.force", "wall", e, R::finite(force_unit));
             in.check_components(wall.moment, "walls.moment", "wall", e, R::finite(moment_unit));
-            in.check_components(wall.displacement, "walls.displacement", "wall", e, R::Range{-2 * R::kMaxMagnitude, 2 * R::kMaxMagnitude, "m"});
+            in.check_components(wall.displacement, "walls.displacement", "wall", e, R::Range{-2 * kMaxMagnitude, 2 * kMaxMagnitude, "m"});
             in.check(wall.work, "walls.work", "wall", e, R::finite(D == 2 ? "J/m" : "J"));
         }
         const std::uint64_t prims = in.count("primitives", 8);

@@ -28,6 +28,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
+#include "core/limits.hpp"
 #include "core/vec.hpp"
 
 namespace rockdem {
@@ -138,9 +139,8 @@ public:
     }
 
     // ---- the values read, checked as the scenario reader checks its own --------------------------------
-    /// The sanity limit on every coordinate, length and velocity component [m, m/s]: the scenario reader's.
-    static constexpr real kMaxMagnitude = 1e9;
-    /// What a number read may be: finite, in [min, max] (or (min, max] when min_open), with its unit.
+    /// What a number read may be (coordinates, lengths and velocities within kMaxMagnitude, core/limits.hpp,
+    /// the scenario reader's limit): finite, in [min, max] (or (min, max] when min_open), with its unit.
     struct Range {
         real min = -std::numeric_limits<real>::max(), max = std::numeric_limits<real>::max();
         const char* unit = "";

@@ -66,25 +66,27 @@ void set_colour(cairo_t* cr, const Rgb& c, double alpha = 1.0) { cairo_set_sourc
 
 enum class Weight { Normal, Bold };
 
-/// Text with its left (align 0), centre (0.5) or right (1) end at x, baseline at y.
-void text(cairo_t* cr, double x, double y, const std::string& s, double size, const Rgb& colour, double align = 0,
-          Weight weight = Weight::Normal) {
+/// The extents of s in the sans-serif font of `size` px and `weight`, which stays selected in cr.
+cairo_text_extents_t text_extents(cairo_t* cr, const std::string& s, double size, Weight weight) {
     cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
                            weight == Weight::Bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
     cairo_set_font_size(cr, size);
     cairo_text_extents_t e;
     cairo_text_extents(cr, s.c_str(), &e);
+    return e;
+}
+
+/// Text with its left (align 0), centre (0.5) or right (1) end at x, baseline at y.
+void text(cairo_t* cr, double x, double y, const std::string& s, double size, const Rgb& colour, double align = 0,
+          Weight weight = Weight::Normal) {
+    const cairo_text_extents_t e = text_extents(cr, s, size, weight);
     set_colour(cr, colour);
     cairo_move_to(cr, x - align * e.x_advance, y);
     cairo_show_text(cr, s.c_str());
 }
 
 double text_width(cairo_t* cr, const std::string& s, double size, Weight weight = Weight::Normal) {
-    cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
-                           weight == Weight::Bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
-    cairo_set_font_size(cr, size);
-    cairo_text_extents_t e;
-    cairo_text_extents(cr, s.c_str(), &e);
+    const cairo_text_extents_t e = text_extents(cr, s, size, weight);
     return e.x_advance;
 }
 
@@ -106,11 +108,7 @@ struct TextSize {
 };
 
 TextSize measure_text(cairo_t* cr, const std::string& s, double size, Weight weight = Weight::Normal) {
-    cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
-                           weight == Weight::Bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
-    cairo_set_font_size(cr, size);
-    cairo_text_extents_t e;
-    cairo_text_extents(cr, s.c_str(), &e);
+    const cairo_text_extents_t e = text_extents(cr, s, size, weight);
     cairo_font_extents_t f;
     cairo_font_extents(cr, &f);
     return {std::max(e.x_advance, e.x_bearing + e.width), f.ascent, f.descent};

@@ -410,6 +410,13 @@ void merge_into(toml::table& into, const toml::table& from) {
     }
 }
 
+/// A file a scenario names: a relative path is taken from the scenario file's folder.
+std::string beside_scenario(const std::string& scenario_file, std::string path) {
+    if (!path.empty() && path[0] != '/' && !scenario_file.empty())
+        path = (std::filesystem::path(scenario_file).parent_path() / path).string();
+    return path;
+}
+
 void apply_includes(toml::table& root, const std::string& file_name, int depth) {
     const toml::node* inc = root.get("include");
     if (!inc) return;
@@ -428,8 +435,7 @@ void apply_includes(toml::table& root, const std::string& file_name, int depth) 
     const int line = line_of(*inc);
     root.erase("include");
     for (std::string path : paths) {
-        if (!path.empty() && path[0] != '/')
-            path = (std::filesystem::path(file_name).parent_path() / path).string();
+        path = beside_scenario(file_name, path);
         std::string text;
         try {
             text = read_input_file(path, "TOML file", kMaxTomlFileBytes);
@@ -584,9 +590,7 @@ std::unique_ptr<Experiment<D>> read_experiment(TableReader& root, World<D>& w, c
             if (!s.has("rake_angle_deg")) c.rake_angle = 0.5 * std::numbers::pi - c.attack_angle - 0.5 * c.pick_tip_angle;
             c.pick_length = s.number("pick_length", non_negative("m"), 0.0);
         } else if (tool == "stl") {
-            std::string path = s.string("tool_file");
-            if (!path.empty() && path[0] != '/' && !root.file().empty())
-                path = (std::filesystem::path(root.file()).parent_path() / path).string();
+            const std::string path = beside_scenario(root.file(), s.string("tool_file"));
             std::error_code ec;
             if (std::filesystem::is_directory(path, ec)) s.fail("tool_file", "'" + path + "' is a folder, not an STL file");
             if (!std::filesystem::is_regular_file(path, ec)) s.fail("tool_file", "cannot open the STL file '" + path + "'");
@@ -607,13 +611,6 @@ std::unique_ptr<Experiment<D>> read_experiment(TableReader& root, World<D>& w, c
     s.finish();
     (void)w;
     return e;
-}
-
-/// A file a scenario names: a relative path is taken from the scenario file's folder.
-std::string beside_scenario(const std::string& scenario_file, std::string path) {
-    if (!path.empty() && path[0] != '/' && !scenario_file.empty())
-        path = (std::filesystem::path(scenario_file).parent_path() / path).string();
-    return path;
 }
 
 /// A CSV cell without the spaces around it (and the '\r' of a Windows line end).
@@ -1008,14 +1005,12 @@ bool read_specimen(TableReader& root, World<D>& w, Scenario& sc,
     const Index material = material_by_name(r, "material");
     std::vector<Vec<D>> positions;
     std::vector<real> radii;
-    std::vector<std::uint8_t> fixed;
+    std::vector<Constraint> constraint_of;
     std::vector<Index> materials_of;
     real domain_volume = 0;  // the generated packing's domain (0: imported)
     const bool from_file = r.has("file");
     if (from_file) {
-        std::string path = r.string("file");
-        if (!path.empty() && path[0] != '/' && !root.file().empty())
-            path = (std::filesystem::path(root.file()).parent_path() / path).string();
+        const std::string path = beside_scenario(root.file(), r.string("file"));
         std::string line;
         std::optional<LineReader> csv = open_csv(path, "CSV file", D == 2 ? "x,y,radius" : "x,y,z,radius", line, [&](const std::string& why) { r.fail("file", why); });
         long row = 1;
@@ -1074,7 +1069,7 @@ bool read_specimen(TableReader& root, World<D>& w, Scenario& sc,
             radii.push_back(radius);
             rows.push_back(row);
             const real held = cf >= 0 ? value(cf) : 0.0;
-            fixed.push_back(held == 2 ? 2 : held != 0 ? 1 : 0);  // 2: pinned, other non-zero: fixed
+            constraint_of.push_back(held == 2 ? Constraint::Pinned : held != 0 ? Constraint::Fixed : Constraint::Free);  // 2: pinned, other non-zero: fixed
             Index m = material;
             if (cm >= 0 && cm < int(cells.size())) {
                 const std::string& name = cells[std::size_t(cm)];
@@ -1130,7 +1125,7 @@ bool read_specimen(TableReader& root, World<D>& w, Scenario& sc,
         domain_volume = domain_measure(spec);
         positions = std::move(pk.position);
         radii = std::move(pk.radius);
-        fixed.assign(radii.size(), 0);
+        constraint_of.assign(radii.size(), Constraint::Free);
         materials_of.assign(radii.size(), material);
         sc.specimen = {{"source", "generated"},
                        {"method", "staged radius growth with FIRE overlap relaxation"},
@@ -1151,7 +1146,7 @@ bool read_specimen(TableReader& root, World<D>& w, Scenario& sc,
         ps.position = positions[k];
         ps.radius = radii[k];
         ps.material = materials_of[k];
-        ps.constraint = fixed[k] == 2 ? Constraint::Pinned : fixed[k] ? Constraint::Fixed : Constraint::Free;
+        ps.constraint = constraint_of[k];
         w.add_particle(ps);
     }
     real r_min = radii[0], r_max = radii[0];

@@ -597,7 +597,7 @@ CalibrationResult calibrate(const CalibrationTargets& T, const CalibrationOption
         }
         for (std::size_t k = 0; k < e.seeds.size(); ++k) runs.push_back({p, e.seeds[k], e.per_seed[k]});
         res.trials.push_back(t);
-        res.simulated_tests += 2 * int(std::max<std::size_t>(e.seeds.size(), 1));  // evaluate() of one seed leaves e.seeds empty
+        res.simulated_tests += int(e.tests.size());
         say(fmt::format("{:>3} {:<12} seed {}{}: k_n {:.4g}, k_t/k_n {:.3g}, R_n {:.4g}, R_t/R_n {:.3g} -> E {:.4g} GPa, nu {:.3f}, "
                         "sigma_c {:.4g} MPa, sigma_t {:.4g} MPa, ratio {:.3g} ({:.1f} s)",
                         t.index, purpose + (iteration >= 0 ? fmt::format(" {}", iteration) : std::string()), seed,

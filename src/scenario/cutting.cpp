@@ -149,21 +149,6 @@ real mesh_width_below(const TriangleMesh& mesh, real level) {
     return hi > lo ? hi - lo : 0.0;
 }
 
-std::vector<real> forces_before_chips(const std::vector<real>& time, const std::vector<real>& cutting_force,
-                                      const std::vector<real>& chip_time) {
-    std::vector<real> before;
-    std::size_t s = 0;  // the first sample after the previous check that found a chip
-    real peak = 0;
-    for (std::size_t k = 0; k < chip_time.size(); ++k) {
-        if (k == 0 || chip_time[k] != chip_time[k - 1]) {  // a new check: a new interval
-            peak = 0;
-            for (; s < time.size() && time[s] <= chip_time[k]; ++s) peak = std::max(peak, cutting_force[s]);
-        }
-        before.push_back(peak);
-    }
-    return before;
-}
-
 namespace {
 
 template <int D>
@@ -409,7 +394,7 @@ void CuttingTest<D>::find_chips(const World<D>& world) {
         ++new_count[fr];
         new_area[fr] += particle_measure<D>(p.radius[i]);
     }
-    // The chips found at this check share the force before them (forces_before_chips).
+    // The chips found at this check share the force before them (ChipEvent::cutting_force_peak).
     bool found = false;
     for (Index fr = 0; fr < f.count(); ++fr)
         if (new_count[fr] >= spec_.min_chip_particles) {
@@ -513,10 +498,9 @@ nlohmann::json CuttingTest<D>::results(const World<D>& world) const {
         chips.push_back({{"time", c.time}, {"tool_travel", c.tool_travel}, {"particles", c.particles}, {"area", c.area},
                          {"peak_cutting_force_before", c.cutting_force_peak}});
     j["chips"] = chips;
-    // The force before each chip (forces_before_chips): the paper compares Evans with the second chip's.
-    std::vector<real> chip_time;
-    for (const auto& c : chips_) chip_time.push_back(c.time);
-    const std::vector<real> before = forces_before_chips(time_, cutting_force_, chip_time);
+    // The force before each chip (ChipEvent::cutting_force_peak): the paper compares Evans with the second chip's.
+    std::vector<real> before;
+    for (const auto& c : chips_) before.push_back(c.cutting_force_peak);
     real mean_before = 0;
     for (real f : before) mean_before += f;
     if (!before.empty()) mean_before /= real(before.size());
@@ -665,7 +649,7 @@ void CuttingTest<D>::load(CheckpointReader& in, const World<D>& world) {
     in.check_each(outline, "cutting.tool_outline", "point", R::magnitude("m"));
     for (std::size_t k = 0; k < support.size(); ++k)
         if (support[k] > 1) in.refuse("cutting.support", "particle", long(k), fmt::format("{} is neither 0 nor 1", int(support[k])));
-    in.check_each(detached, "cutting.detached_at", "particle", R::Range{-1, R::kMaxMagnitude, "s (-1: attached)"});
+    in.check_each(detached, "cutting.detached_at", "particle", R::Range{-1, kMaxMagnitude, "s (-1: attached)"});
     for (std::size_t k = 0; k < chips.size(); ++k) {
         const ChipEvent& c = chips[k];
         in.check(c.time, "cutting.chips.time", "chip", long(k), R::non_negative("s"));
@@ -676,7 +660,7 @@ void CuttingTest<D>::load(CheckpointReader& in, const World<D>& world) {
         in.check(c.cutting_force_peak, "cutting.chips.cutting_force_peak", "chip", long(k), R::finite(force_unit));
     }
     for (real v : {front, top, far, to_contact, end}) in.check(v, "cutting.geometry", nullptr, -1, R::magnitude("m"));
-    in.check(width, "cutting.width", nullptr, -1, R::Range{0, R::kMaxMagnitude, "m", true});
+    in.check(width, "cutting.width", nullptr, -1, R::Range{0, kMaxMagnitude, "m", true});
     if (bonds_initial < 0) in.refuse("cutting.bonds_initial", nullptr, -1, fmt::format("{} is below 0", bonds_initial));
     in.check_each(time, "cutting.history.time", "row", R::non_negative("s"));
     in.check_each(travel, "cutting.history.travel", "row", R::magnitude("m"));

@@ -91,19 +91,13 @@ struct ChipEvent {
     real tool_travel = 0;   ///< tool displacement at the split [m]
     long particles = 0;
     real area = 0;          ///< total particle area (2D, m^2) or volume (3D, m^3)
-    real cutting_force_peak = 0;  ///< the force before the chip (forces_before_chips) [N/m]
+    /// The force before the chip [N/m], the figure the paper compares with Evans ("the peak value corresponding
+    /// to the splitting of the second chip"): the largest cutting force of the steps after the last earlier
+    /// fragment check that found a chip, up to this chip's check (0 if none is positive). A chip is a bonded
+    /// fragment of at least `min_chip_particles` particles that has come loose from the supported rock, found at
+    /// a fragment check every `fragment_interval` steps; chips found at one check share the force.
+    real cutting_force_peak = 0;
 };
-
-/// The force before each chip, the figure the paper compares with Evans ("the peak value corresponding to the
-/// splitting of the second chip"). A chip is a bonded fragment of at least `min_chip_particles` particles that
-/// has come loose from the supported rock (smaller loose fragments are crumbs, not chips); it is found at a
-/// fragment check, every `fragment_interval` steps, and its time is that check's. The force before chip k is
-/// the largest cutting force among the samples (time[s], cutting_force[s]) with t_prev < time[s] <= chip_time[k],
-/// where t_prev is the time of the last earlier check that found a chip (-infinity for the first chip): the
-/// peak of the load that built up until the chip split off. It is 0 where no force in the interval is positive.
-/// Chips found at the same check share one interval. chip_time must be non-decreasing, time increasing.
-std::vector<real> forces_before_chips(const std::vector<real>& time, const std::vector<real>& cutting_force,
-                                      const std::vector<real>& chip_time);
 
 template <int D>
 class CuttingTest : public Experiment<D> {
@@ -126,6 +120,9 @@ public:
     void load(CheckpointReader& in, const World<D>& world) override;
 
     const std::vector<ChipEvent>& chips() const { return chips_; }
+    /// The time and cutting force recorded at every step [s], [N/m].
+    const std::vector<real>& time_history() const { return time_; }
+    const std::vector<real>& cutting_force_history() const { return cutting_force_; }
     const std::vector<Vec<D>>& tool_outline() const { return outline_; }
     Index tool_wall() const { return tool_; }
     /// Per particle: 1 when it belongs to the fixed support (the base and the far end of the rock).

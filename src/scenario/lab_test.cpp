@@ -313,8 +313,8 @@ void LabTest<D>::load(CheckpointReader& in, const World<D>& world) {
     const bool finished = in.flag();
     const CurvePoint last = in.value<CurvePoint>();
     using R = CheckpointReader;
-    for (real v : {length0, width0, area}) in.check(v, "lab_test.specimen_size", nullptr, -1, R::Range{0, R::kMaxMagnitude * R::kMaxMagnitude, "m or m^2", true});
-    in.check(diameter, "lab_test.diameter", nullptr, -1, R::Range{0, R::kMaxMagnitude, "m"});
+    for (real v : {length0, width0, area}) in.check(v, "lab_test.specimen_size", nullptr, -1, R::Range{0, kMaxMagnitude * kMaxMagnitude, "m or m^2", true});
+    in.check(diameter, "lab_test.diameter", nullptr, -1, R::Range{0, kMaxMagnitude, "m"});
     in.check(ramp, "lab_test.ramp_time", nullptr, -1, R::non_negative("s"));
     if (bonds_initial < 0) in.refuse("lab_test.bonds_initial", nullptr, -1, fmt::format("{} is below 0", bonds_initial));
     auto check_point = [&](const CurvePoint& c, const char* entry, long k) {

@@ -192,7 +192,10 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
     const long bonds_initial = world.intact_bond_count();
     const long checkpoint_every = opt.checkpoint_every >= 0 ? opt.checkpoint_every : sc.control.checkpoint_interval;
     const std::string checkpoint_path = dir + "checkpoint.bin";
-    const CheckpointSetup setup = checkpoint_setup(world, sc.type, sc.inputs);  // of the world as the scenario built it
+    // The set-up a checkpoint records and a restart compares, of the world as the scenario built it; only a run
+    // that writes or reads checkpoints needs it.
+    std::optional<CheckpointSetup> setup;
+    if (!opt.restart_file.empty() || checkpoint_every > 0) setup = checkpoint_setup(world, sc.type, sc.inputs);
     StabilityMonitor<D> monitor(world, sc.control.domain_limit);
     RunLoopState loop;
     loop.peak_force.assign(world.walls.size(), 0.0);
@@ -202,7 +205,7 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
     const bool restarted = !opt.restart_file.empty();
     std::string kept_history;
     if (restarted) {
-        loop = read_checkpoint<D>(opt.restart_file, world, experiment, setup);
+        loop = read_checkpoint<D>(opt.restart_file, world, experiment, *setup);
         monitor.find_kinematic(world);  // the checkpoint's numbering may differ from the scenario's
         std::string source = dir + "history.csv";
         if (!fs::exists(source)) source = (fs::path(opt.restart_file).parent_path() / "history.csv").string();
@@ -226,7 +229,7 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
                                          : sc.control.snapshot_colouring == "speed"   ? Colouring::Speed
                                                                                       : Colouring::IntactBondFraction;
     auto save_checkpoint = [&] {
-        write_checkpoint<D>(checkpoint_path, world, experiment, setup, loop);
+        write_checkpoint<D>(checkpoint_path, world, experiment, *setup, loop);
         if (restarted) {
             history.flush();
             merge_history(history_path, kept_history, part_path);
@@ -242,6 +245,7 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
     bool checkpointed = false;
     long done = loop.steps_done;
     const long done_at_start = done;
+    const long stop_at = opt.stop_after_steps >= 0 ? done_at_start + opt.stop_after_steps : std::numeric_limits<long>::max();
     // A checkpoint written at the step the experiment's stop rule was met continues with no step.
     const bool already_finished = restarted && experiment && experiment->finished();
     long renumbers_seen = world.renumber_count();
@@ -256,7 +260,7 @@ nlohmann::json run_world(Scenario& sc, World<D>& world, Experiment<D>* experimen
                 }
                 break;
             }
-            if (opt.stop_after_steps >= 0 && done - done_at_start >= opt.stop_after_steps) {
+            if (done >= stop_at) {
                 stopped = true;
                 break;
             }

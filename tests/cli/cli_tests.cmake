@@ -75,12 +75,11 @@ if(ROCKDEM_OPENMP AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_NAME
   set_tests_properties(cli.wait_policy PROPERTIES LABELS cli TIMEOUT 60)
 endif()
 
-# `rockdem calibrate --seeds`: auto or an integer in [1, 100]; 0 is refused before anything runs.
+# `rockdem calibrate --seeds`: auto or an integer in [1, 100]; 0 is refused (exit code 2) before anything runs.
 add_test(NAME cli.calibrate_seeds_refused
-         COMMAND $<TARGET_FILE:rockdem> calibrate --youngs-modulus 14e9 --compressive-strength 60e6 --tensile-strength 10e6
-                 --seeds 0 --out ${_cli_out}/calibrate_seeds_refused)
-set_tests_properties(cli.calibrate_seeds_refused PROPERTIES LABELS cli TIMEOUT 60
-                     PASS_REGULAR_EXPRESSION "--seeds: '0' is neither auto nor an integer in \\[1, 100\\]")
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rockdem> -DOUT=${_cli_out}/calibrate_seeds_refused
+                 -P ${_cli_dir}/check_calibrate_seeds_refused.cmake)
+set_tests_properties(cli.calibrate_seeds_refused PROPERTIES LABELS cli TIMEOUT 60)
 
 # `rockdem run --stop-after-steps N`: exactly N steps, exit code 0, status "stopped".
 add_test(NAME cli.stop_after_steps

@@ -3,8 +3,11 @@
 // reads before the command line is parsed.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <cstdlib>
 #include <string>
+#include <thread>
 
 #include "core/threads.hpp"
 
@@ -41,9 +44,19 @@ TEST(WaitPolicy, RequestedThreadsFromTheCommandLineThenTheEnvironment) {
     else unsetenv("OMP_NUM_THREADS");
 }
 
-TEST(WaitPolicy, OtherRunnableTasksIsACountOnLinux) {
+// Two threads of this process that spin are running (or queued to run) while the count is read: at least 2.
+TEST(WaitPolicy, OtherRunnableTasksCountsSpinningThreads) {
+    std::atomic<bool> stop{false};
+    auto spin = [&] {
+        while (!stop.load(std::memory_order_relaxed)) {
+        }
+    };
+    std::thread a(spin), b(spin);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
     const int others = other_runnable_tasks();
-    EXPECT_GE(others, 0);
+    stop = true;
+    a.join(), b.join();
+    EXPECT_GE(others, 2);
     EXPECT_LT(others, 100000);
 }
 

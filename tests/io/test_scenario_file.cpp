@@ -613,9 +613,16 @@ TEST(ScenarioFile, DeepNestingIsRefusedBeforeParsing) {
     } catch (const InputError& e) {
         EXPECT_EQ(e.file(), (dir / "deep.toml").string());
         EXPECT_EQ(e.line(), 1);
+        EXPECT_NE(std::string(e.what()).find("nest more than 100 levels deep"), std::string::npos) << e.what();
     }
     std::filesystem::remove_all(dir);
-    EXPECT_THROW(read_scenario(kValid2D, "x.toml", {"simulation.gravity=" + std::string(n, '[')}), InputError);
+    // (toml++ stops a value nested past 256 levels itself: the message tells rockdem's check from its own.)
+    try {
+        read_scenario(kValid2D, "x.toml", {"simulation.gravity=" + std::string(n, '[')});
+        ADD_FAILURE() << "loaded";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("nest more than 100 levels deep"), std::string::npos) << e.what();
+    }
     expect_input_error(kValid2D, dotted, {"more than 100 key parts"}, {dotted + "=1"}, "--set");
 }
 

@@ -319,8 +319,24 @@ TEST(Cutting2d, SupportFollowsRenumbering) {
         EXPECT_EQ(cut.support()[std::size_t(i)] == 1, w.particles.constraint[std::size_t(i)] == Constraint::Fixed) << i;
 }
 
-// The force before each chip: the largest cutting force after the previous check that found a chip, up to and
-// including this chip's check; chips of one check share it; 0 where the force is nowhere positive.
+// The force before each chip (ChipEvent::cutting_force_peak) recomputed from a force history: the largest cutting
+// force after the previous check that found a chip, up to and including this chip's check; chips of one check
+// share it; 0 where the force is nowhere positive.
+std::vector<real> forces_before_chips(const std::vector<real>& time, const std::vector<real>& cutting_force,
+                                      const std::vector<real>& chip_time) {
+    std::vector<real> before;
+    std::size_t s = 0;  // the first sample after the previous check that found a chip
+    real peak = 0;
+    for (std::size_t k = 0; k < chip_time.size(); ++k) {
+        if (k == 0 || chip_time[k] != chip_time[k - 1]) {  // a new check: a new interval
+            peak = 0;
+            for (; s < time.size() && time[s] <= chip_time[k]; ++s) peak = std::max(peak, cutting_force[s]);
+        }
+        before.push_back(peak);
+    }
+    return before;
+}
+
 TEST(ChipForces, PeakOfTheIntervalBeforeEachChip) {
     const std::vector<real> time{1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
     const std::vector<real> force{0.5, 2.0, 1.5, 7.0, 3.0, -1.0, -2.0, -0.5, 4.0, 6.5};
@@ -346,9 +362,13 @@ TEST(ChipForces, ShortCutReportsTheSecondChipAndTheMean) {
     const auto& chips = cut.chips();
     ASSERT_GE(chips.size(), 3u);
     ASSERT_EQ(r["chip_peak_forces"].size(), chips.size());
+    std::vector<real> chip_time;
+    for (const auto& c : chips) chip_time.push_back(c.time);
+    const std::vector<real> recomputed = forces_before_chips(cut.time_history(), cut.cutting_force_history(), chip_time);
     real sum = 0;
     bool shared = false;
     for (std::size_t k = 0; k < chips.size(); ++k) {
+        EXPECT_EQ(chips[k].cutting_force_peak, recomputed[k]) << k;  // what the run recorded is the definition
         EXPECT_EQ(r["chip_peak_forces"][k].get<double>(), chips[k].cutting_force_peak) << k;
         EXPECT_EQ(r["chips"][k]["peak_cutting_force_before"].get<double>(), chips[k].cutting_force_peak) << k;
         if (k > 0 && chips[k].time == chips[k - 1].time) shared = true;
