@@ -56,12 +56,8 @@ template <int D>
 Index World<D>::add_material(Material m) {
     if (find_material(m.name) >= 0) throw InputError("", "materials", "material '" + m.name + "' is defined twice");
     const Index old_count = Index(materials.size());
-    InteractionTable old = interactions;
     materials.push_back(std::move(m));
-    interactions.resize(Index(materials.size()));
-    for (Index a = 0; a < old_count; ++a)
-        for (Index b = 0; b < old_count; ++b)
-            if (old.get(a, b).defined) interactions.set(a, b, old.get(a, b));
+    interactions.add_material();
     return old_count;
 }
 
@@ -200,8 +196,9 @@ long World<D>::bond_pairs(const std::vector<std::pair<Index, Index>>& sorted_pai
             merged.push_back_copy(contacts, k++);
             merged.state.back() |= kBonded | kFresh;
         } else {
-            merged.push_back(a, b, interactions.pair_index(particles.material[a], particles.material[b]));
-            merged.state.back() = kBonded | kFresh;
+            const int pair = interactions.pair_index(particles.material[a], particles.material[b]);
+            merged.push_back(a, b, pair, interactions.slot_state(pair));
+            merged.state.back() |= kBonded | kFresh;
         }
         merged.bond_length.back() = norm(particles.position[b] - particles.position[a]);
         merged.shear_displacement.back() = Tangential<D>{};
@@ -273,6 +270,23 @@ void World<D>::prepare() {
                 throw InputError("", "interactions",
                                  fmt::format("no contact parameters for materials '{}' and '{}'", materials[a].name,
                                              materials[b].name));
+    // Each contact model a pair uses has its history in the contact lists, and its slots the other-model bit (a
+    // parallel bond with a wall is refused: Model::walls).
+    for (Index a : used)
+        for (auto& w : walls)
+            with_contact_model(interactions.get(a, w.material).model, [&](auto model) {
+                using M = decltype(model);
+                if (!M::walls)
+                    throw InputError("", "interactions",
+                                     fmt::format("materials '{}' and '{}' (of the wall '{}') have model \"{}\", which acts between "
+                                                 "two particles only: give this pair another model (\"brittle\")",
+                                                 materials[a].name, materials[w.material].name, w.name, M::name));
+            });
+    for (std::size_t m = 0; m < ContactModels::count; ++m)
+        if (interactions.uses_model(m))
+            for (ContactList<D>* list : {&contacts, &scratch_}) list->use_model(m);
+    for (std::size_t k = 0; k < contacts.size(); ++k)
+        contacts.state[k] = std::uint8_t((contacts.state[k] & ~kOtherModel) | interactions.slot_state(contacts.pair[k]));
     // A wall must not start with a particle centre behind or on it.
     for (Index p = 0; p < particles.size(); ++p)
         for (Index q = 0; q < Index(primitives.size()); ++q) {
@@ -479,7 +493,8 @@ void World<D>::update_neighbour_list(bool force_rebuild) {
             } else if (b == old.size() ||
                        key_less(candidate_pairs_[a].first, candidate_pairs_[a].second, old.i[b], old.j[b])) {
                 const auto [i, j] = candidate_pairs_[a];
-                scratch_.push_back(i, j, interactions.pair_index(particles.material[i], particles.material[j]));
+                const int pair = interactions.pair_index(particles.material[i], particles.material[j]);
+                scratch_.push_back(i, j, pair, interactions.slot_state(pair));
                 ++a;
             } else {
                 scratch_.push_back_copy(old, b);
@@ -527,8 +542,7 @@ void World<D>::update_neighbour_list(bool force_rebuild) {
                 if (b < old.size() && old.i[b] == p && old.j[b] == q)
                     wall_scratch_.push_back_copy(old, b);
                 else
-                    wall_scratch_.push_back(p, q,
-                                            interactions.pair_index(particles.material[p], walls[pr.wall].material));
+                    wall_scratch_.push_back(p, q, interactions.pair_index(particles.material[p], walls[pr.wall].material), 0);
             }
         }
         std::swap(wall_contacts, wall_scratch_);
@@ -712,11 +726,9 @@ void World<D>::reorder_particles(const std::vector<Index>& order) {
     for (std::size_t k : slots_sorted_by(contacts.size(), pair_key)) {
         scratch_.push_back_copy(contacts, k);
         std::tie(scratch_.i.back(), scratch_.j.back()) = pair_key(k);
-        if (renumbered(contacts.i[k]) > renumbered(contacts.j[k])) {
-            // u_t turns round with i and j; in 2D so does t, and the spring's length along t stays.
-            if constexpr (D == 3) scratch_.shear_displacement.back() = -1.0 * scratch_.shear_displacement.back();
-            scratch_.load.back() = scratch_.load.back().swapped();
-        }
+        // Each field by its swap rule (ContactList::fields, the models' histories): u_t turns round with i and j
+        // (in 2D so does t, and the spring's length along t stays), the two torques trade places.
+        if (renumbered(contacts.i[k]) > renumbered(contacts.j[k])) scratch_.swap_ends(scratch_.size() - 1);
     }
     std::swap(contacts, scratch_);
     // Wall pairs: the particle's new index, sorted by (particle, primitive) again; nothing changes side.

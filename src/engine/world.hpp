@@ -7,7 +7,8 @@
 #include <utility>
 #include <vector>
 
-#include "contact/contact_law.hpp"
+#include "contact/brittle.hpp"
+#include "contact/interaction_table.hpp"
 #include "contact/pair_arrays.hpp"
 #include "core/vec.hpp"
 #include "engine/confining_pressure.hpp"

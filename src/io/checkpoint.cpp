@@ -38,11 +38,29 @@ struct Fnv {
     }
 };
 
+/// The name a field of a contact list has in a checkpoint: the list's own ("shear_displacement"), or a model's
+/// history field prefixed by the model's name ("parallel_bond.moment").
+template <int D, typename Owner, typename Field>
+std::string field_name(const Field& f) {
+    if constexpr (std::is_same_v<std::remove_const_t<Owner>, ContactList<D>>)
+        return f.name;
+    else
+        return std::string(model_of_history<D, std::remove_const_t<Owner>>()) + "." + f.name;
+}
+
+/// A contact list, field by field as it declares them (ContactList::fields, each model's History<D>::fields), each
+/// as its name, its size per slot and its array.
 template <int D>
 void write_list(CheckpointWriter& o, const ContactList<D>& c) {
     o.value<std::uint64_t>(c.size());
-    o.array(c.i), o.array(c.j), o.array(c.pair), o.array(c.state), o.array(c.bond_length), o.array(c.bond_strength_factor);
-    o.array(c.shear_displacement), o.array(c.normal_force), o.array(c.load);
+    std::uint64_t fields = 0;
+    c.for_each_field([&](const auto&, const auto&) { ++fields; });
+    o.value(fields);
+    c.for_each_field([&](const auto& f, const auto& owner) {
+        o.string(field_name<D, std::remove_reference_t<decltype(owner)>>(f));
+        o.value<std::uint64_t>(sizeof(typename std::remove_cvref_t<decltype(f)>::value_type));
+        o.array(owner.*f.array);
+    });
 }
 
 /// The names of a contact list's fields in the messages.
@@ -62,16 +80,30 @@ constexpr ListFields kWallContactFields{"wall_contacts.i", "wall_contacts.j", "w
 /// i < j for particle pairs), the material pair that of its two ends, and every number finite and in range.
 /// `material_of_j`: the material of partner j (a particle, or a wall primitive's wall).
 template <int D, typename MaterialOfJ>
-ContactList<D> read_list(CheckpointReader& in, const char* what, const World<D>& w, Index j_limit, bool particle_pairs,
-                         MaterialOfJ material_of_j) {
+ContactList<D> read_list(CheckpointReader& in, const char* what, const World<D>& w, const ContactList<D>& scenario_list,
+                         Index j_limit, bool particle_pairs, MaterialOfJ material_of_j) {
     using R = CheckpointReader;
     ContactList<D> c;
+    for (std::size_t m = 0; m < ContactModels::count; ++m)
+        if (scenario_list.uses_model(m)) c.use_model(m);
     const Index particles = w.particles.size();
     const std::uint64_t n = in.count(what, 15);
-    in.array(c.i, what, n), in.array(c.j, what, n), in.array(c.pair, what, n), in.array(c.state, what, n);
-    in.array(c.bond_length, what, n), in.array(c.bond_strength_factor, what, n);
-    in.array(c.shear_displacement, what, n), in.array(c.normal_force, what, n);
-    in.array(c.load, what, n);
+    // The fields the scenario's list holds, each by its name, in the order of their declarations.
+    std::uint64_t expected = 0;
+    c.for_each_field([&](const auto&, const auto&) { ++expected; });
+    const std::uint64_t fields = in.value<std::uint64_t>();
+    if (fields != expected)
+        in.fail(fmt::format("{}: {} fields per contact where this scenario's contact models have {}", what, fields, expected));
+    c.for_each_field([&](const auto& f, auto& owner) {
+        const std::string name = field_name<D, std::remove_reference_t<decltype(owner)>>(f);
+        const std::string stored = in.string();
+        if (stored != name) in.fail(fmt::format("{}: the field '{}' where '{}' is expected (another contact model?)", what, stored, name));
+        const auto bytes = in.value<std::uint64_t>();
+        if (bytes != sizeof(typename std::remove_cvref_t<decltype(f)>::value_type))
+            in.fail(fmt::format("{}: the field '{}' has {} bytes per contact where this build has {}", what, name, bytes,
+                                sizeof(typename std::remove_cvref_t<decltype(f)>::value_type)));
+        in.array(owner.*f.array, what, n);
+    });
     const ListFields& f = particle_pairs ? kContactFields : kWallContactFields;
     for (std::size_t k = 0; k < c.size(); ++k) {
         const long e = long(k);
@@ -88,8 +120,11 @@ ContactList<D> read_list(CheckpointReader& in, const char* what, const World<D>&
         const int pair = w.interactions.pair_index(w.particles.material[c.i[k]], material_of_j(c.j[k]));
         if (c.pair[k] != pair)
             in.refuse(f.pair, "contact", e, fmt::format("material pair {} where its two ends' materials give {}", c.pair[k], pair));
-        if (c.state[k] > (kBonded | kFresh | kTouching))
-            in.refuse(f.state, "contact", e, fmt::format("state bits {} are outside [0, 7]", int(c.state[k])));
+        if (c.state[k] & ~kAllStateBits)
+            in.refuse(f.state, "contact", e, fmt::format("state bits {} are outside [0, {}]", int(c.state[k]), int(kAllStateBits)));
+        if (bool(c.state[k] & kOtherModel) != (w.interactions.by_pair_index(pair).model != model_number<Brittle>()))
+            in.refuse(f.state, "contact", e, fmt::format("state bits {}: the other-model bit does not match the pair's model '{}'",
+                                                         int(c.state[k]), contact_model_name(w.interactions.by_pair_index(pair).model)));
         in.check(c.bond_length[k], f.bond_length, "contact", e,
                  c.bonded(k) ? R::Range{0, kMaxMagnitude, "m", true} : R::Range{0, kMaxMagnitude, "m"});
         in.check(c.bond_strength_factor[k], f.bond_strength_factor, "contact", e, R::non_negative(""));
@@ -244,7 +279,7 @@ struct CheckpointAccess {
             in.refuse("renumberings", nullptr, -1,
                       fmt::format("count {} or step {} is outside [0, the step {}]", w.renumber_count_, w.last_renumber_step_, w.step_));
         w.new_index_of_old_.clear();
-        w.contacts = read_list<D>(in, "particle contacts", w, n, true, [&](Index j) { return w.particles.material[j]; });
+        w.contacts = read_list<D>(in, "particle contacts", w, scenario.contacts, n, true, [&](Index j) { return w.particles.material[j]; });
         // An intact bond is one of the scenario's, with its length and strength factor (by input numbers).
         std::unordered_map<std::uint64_t, std::size_t> scenario_bond;
         auto pair_key = [&](Index a, Index b) { return std::uint64_t(std::min(a, b)) * un + std::uint64_t(std::max(a, b)); };
@@ -306,7 +341,7 @@ struct CheckpointAccess {
             if (pr.kind == PrimitiveKind::Plane && !(std::abs(norm(pr.normal) - 1) <= 1e-6))
                 in.refuse("primitives.normal", "wall primitive", e, fmt::format("the plane's normal has length {:.9g}, not 1 (within 1e-6)", norm(pr.normal)));
         }
-        w.wall_contacts = read_list<D>(in, "wall contacts", w, Index(w.primitives.size()), false,
+        w.wall_contacts = read_list<D>(in, "wall contacts", w, scenario.wall_contacts, Index(w.primitives.size()), false,
                                        [&](Index j) { return w.walls[std::size_t(w.primitives[std::size_t(j)].wall)].material; });
         const std::uint64_t breaks = in.count("broken bonds", 8);
         w.broken_bonds.clear();
@@ -440,6 +475,13 @@ CheckpointSetup checkpoint_setup(const World<D>& w, const std::string& experimen
                 if (!c.defined) continue;
                 f.value(c.normal_stiffness), f.value(c.shear_stiffness), f.value(c.friction_coefficient);
                 f.value(c.bond_tensile_strength), f.value(c.bond_shear_strength);
+                if (c.model == model_number<Brittle>()) continue;  // (the paper's law: the fingerprint of before)
+                with_contact_model(c.model, [&](auto model) {
+                    using M = decltype(model);
+                    f.string(M::name);
+                    const auto& mp = w.interactions.template parameters<M>(w.interactions.pair_index(a, b));
+                    for (const auto& q : M::parameters) f.value(mp.*q.member);
+                });
             }
     });
     const auto& p = w.particles;
@@ -598,7 +640,10 @@ RunLoopState read_checkpoint(const std::string& path, World<D>& world, Checkpoin
     CheckpointReader h(data.data() + sizeof kCheckpointMagic, kHeaderBytes - sizeof kCheckpointMagic, path);
     const auto version = h.value<std::uint32_t>();
     if (version != kCheckpointVersion)
-        refuse(fmt::format("checkpoint format version {}; this rockdem reads version {}", version, kCheckpointVersion));
+        refuse(fmt::format("checkpoint format version {}; this rockdem reads version {}{}", version, kCheckpointVersion,
+                           version == 8 ? " (version 9 names each contact field by its contact model; a run of version 8 "
+                                          "must be restarted from its beginning)"
+                                        : ""));
     if (h.value<std::uint32_t>() != kEndianMarker) refuse("the checkpoint was written on a machine of another byte order");
     const auto dimension = h.value<std::int32_t>();
     const auto particles = h.value<std::int64_t>();

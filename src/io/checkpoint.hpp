@@ -38,7 +38,7 @@ template <int D>
 class World;
 
 inline constexpr char kCheckpointMagic[12] = {'R', 'O', 'C', 'K', 'D', 'E', 'M', 'C', 'K', 'P', 'T', '\0'};
-inline constexpr std::uint32_t kCheckpointVersion = 8;  // 2: per-bond strength factors; 3: clearances of the contact list, no stored energy; 4: particle numbers and renumbering state; 5: the 3D load record holds n x F and the two arm lengths; 6: a 2D tangential spring is one number, its length along t; 7: the set-up record (section SETU); 8: the cutting tool's wear (section WEAR of the cutting test)
+inline constexpr std::uint32_t kCheckpointVersion = 9;  // 2: per-bond strength factors; 3: clearances of the contact list, no stored energy; 4: particle numbers and renumbering state; 5: the 3D load record holds n x F and the two arm lengths; 6: a 2D tangential spring is one number, its length along t; 7: the set-up record (section SETU); 8: the cutting tool's wear (section WEAR of the cutting test); 9: the contact lists field by field, each by its declared name (contact models, model/contact_list.hpp)
 
 /// Appends plain values and arrays to a byte buffer.
 class CheckpointWriter {

@@ -3,21 +3,23 @@
 // force every step, so that the forces can be summed per particle in a fixed order (deterministic for any
 // thread count). Particle-particle pairs and particle-wall pairs live in two lists of the same type; for a
 // wall pair, j is the index of the wall primitive.
+//
+// The slot's fields are declared once (ContactList::fields, and each model's History<D>::fields, see
+// contact/contact_model.hpp): resize, reserve, push_back, the copy of a slot, the swap of its two ends and the
+// checkpoint all go over those declarations. The arrays of a model's history, and the couple array, exist only
+// while the list uses them (use_model); otherwise they stay empty and cost nothing.
 #pragma once
 
 #include <cstdint>
+#include <tuple>
+#include <utility>
 #include <vector>
 
+#include "contact/contact_models.hpp"
 #include "core/vec.hpp"
+#include "model/contact_state.hpp"
 
 namespace rockdem {
-
-/// Bits of ContactList::state.
-enum ContactStateBits : std::uint8_t {
-    kBonded = 1,    ///< the cohesive bond of Eq. (13)-(14) is intact
-    kFresh = 2,     ///< the pair's reference state is the current one: skip the next tangential increment
-    kTouching = 4,  ///< the pair carried a force in the last step (bonded, or in compressive contact)
-};
 
 /// What a slot gives its two particles this step, in one record: the per-particle gather reads the force and
 /// one torque together, from one place (the slots a particle meets as j lie far apart in the list).
@@ -63,19 +65,58 @@ struct ContactList {
     std::vector<real> normal_force;        ///< F_n, positive in tension [N] (2D: N/m), Eq. (12)
     using Load = PairLoad<D>;
     std::vector<Load> load;
+    /// 3D only, while the list uses a model that carries a moment: the couple on i this step beyond the moments of
+    /// the force about the lever arms [N m] (j receives -couple). In 2D the couple is folded into PairLoad's torques.
+    std::vector<Spin<D>> couple;
+    /// Each registered model's own per-slot history (empty unless the list uses that model).
+    ContactModels::Histories<D> history;
+
+    /// The fields every slot has: the contact's key, its material pair, its state and the linear contact's history,
+    /// shared by all models (the brittle law's own; the parallel bond's linear springs), and this step's load.
+    static constexpr auto fields() {
+        return std::tuple{slot_field("i", &ContactList::i, SwapRule::Keep),
+                          slot_field("j", &ContactList::j, SwapRule::Keep),
+                          slot_field("pair", &ContactList::pair, SwapRule::Keep),
+                          slot_field("state", &ContactList::state, SwapRule::Keep),
+                          slot_field("bond_length", &ContactList::bond_length, SwapRule::Keep),
+                          slot_field("bond_strength_factor", &ContactList::bond_strength_factor, SwapRule::Keep, 1.0f),
+                          slot_field("shear_displacement", &ContactList::shear_displacement, SwapRule::NegateIn3D),
+                          slot_field("normal_force", &ContactList::normal_force, SwapRule::Keep),
+                          slot_field("load", &ContactList::load, SwapRule::Swapped)};
+    }
+    static constexpr auto couple_fields() { return std::tuple{slot_field("couple", &ContactList::couple, SwapRule::Negate)}; }
 
     std::size_t size() const { return i.size(); }
     bool bonded(std::size_t k) const { return state[k] & kBonded; }
     bool touching(std::size_t k) const { return state[k] & kTouching; }
 
+    /// Whether the list holds model number m's history (always for the brittle law, which has none) and the couples.
+    bool uses_model(std::size_t m) const { return used_ & (1u << m); }
+    bool uses_couple() const { return used_ & kCoupleBit; }
+    /// From now on the list holds model number m's history (and, in 3D, the couples if m carries a moment), every
+    /// existing slot with the fresh values.
+    void use_model(std::size_t m) {
+        std::uint32_t bits = used_ | (1u << m);
+        with_contact_model(m, [&](auto model) {
+            if (decltype(model)::carries_moment && D == 3) bits |= kCoupleBit;
+        });
+        adopt(bits);
+    }
+    /// f(field, owner) for every field the list holds: owner.*field.array is the array (owner: the list, or a
+    /// model's history in it).
+    template <typename F>
+    void for_each_field(F&& f) { visit(f, *this); }
+    template <typename F>
+    void for_each_field(F&& f) const { visit(f, *this); }
+    /// The bits of the groups the list holds (for a checkpoint): bit m for model number m, bit 31 the couples.
+    std::uint32_t used_groups() const { return used_; }
+
     void clear() { resize(0); }
     void resize(std::size_t n) {
-        i.resize(n), j.resize(n), pair.resize(n), state.resize(n), bond_length.resize(n), bond_strength_factor.resize(n, 1.0f);
-        shear_displacement.resize(n), normal_force.resize(n), load.resize(n);
+        for_each_field([&](const auto& f, auto& owner) { (owner.*f.array).resize(n, f.fresh); });
     }
     void reserve(std::size_t n) {
-        i.reserve(n), j.reserve(n), pair.reserve(n), state.reserve(n), bond_length.reserve(n), bond_strength_factor.reserve(n);
-        shear_displacement.reserve(n), normal_force.reserve(n), load.reserve(n);
+        for_each_field([&](const auto& f, auto& owner) { (owner.*f.array).reserve(n); });
     }
     /// Slot k carries nothing this step (apart and unbonded, or yielded): no force, no torque, and
     /// its tangential spring and touching/fresh bits are cleared (the bond bit is kept as it is).
@@ -84,19 +125,54 @@ struct ContactList {
         shear_displacement[k] = Tangential<D>{};
         normal_force[k] = 0;
         load[k] = Load{};
+        if (uses_couple()) couple[k] = Spin<D>{};
     }
-    /// Append a fresh slot with no history.
-    void push_back(Index a, Index b, std::int32_t pair_index) {
-        i.push_back(a), j.push_back(b), pair.push_back(pair_index), state.push_back(0), bond_length.push_back(0);
-        bond_strength_factor.push_back(1.0f);
-        shear_displacement.push_back({}), normal_force.push_back(0), load.push_back({});
+    /// Append a fresh slot with no history; `slot_state`: its first state bits (InteractionTable::slot_state: the
+    /// other-model bit of its pair's model).
+    void push_back(Index a, Index b, std::int32_t pair_index, std::uint8_t slot_state) {
+        for_each_field([&](const auto& f, auto& owner) { (owner.*f.array).push_back(f.fresh); });
+        i.back() = a, j.back() = b, pair.back() = pair_index, state.back() = slot_state;
     }
-    /// Append slot k of another list, with all its history.
+    /// Append slot k of another list, with all its history (this list then holds every field the other holds).
     void push_back_copy(const ContactList& o, std::size_t k) {
-        i.push_back(o.i[k]), j.push_back(o.j[k]), pair.push_back(o.pair[k]), state.push_back(o.state[k]);
-        bond_length.push_back(o.bond_length[k]), bond_strength_factor.push_back(o.bond_strength_factor[k]);
-        shear_displacement.push_back(o.shear_displacement[k]);
-        normal_force.push_back(o.normal_force[k]), load.push_back(o.load[k]);
+        if ((used_ | o.used_) != used_) adopt(used_ | o.used_);
+        visit([&](const auto& f, auto& mine, const auto& theirs) { (mine.*f.array).push_back((theirs.*f.array)[k]); }, *this, o);
+    }
+    /// Slot k's two ends trade places (i and j swapped to keep i < j): each field by its swap rule.
+    void swap_ends(std::size_t k) {
+        for_each_field([&](const auto& f, auto& owner) {
+            auto& a = owner.*f.array;
+            a[k] = swapped_value<D>(a[k], f.swap);
+        });
+    }
+
+private:
+    static constexpr std::uint32_t kCoupleBit = 1u << 31;
+    std::uint32_t used_ = 1u << model_number<Brittle>();
+
+    /// f(field, owner in lists[0], owner in lists[1], ...) for every field that lists[0] holds.
+    template <typename F, typename First, typename... Lists>
+    static void visit(F&& f, First& first, Lists&... lists) {
+        std::apply([&](const auto&... field) { (f(field, first, lists...), ...); }, fields());
+        if (first.uses_couple()) std::apply([&](const auto&... field) { (f(field, first, lists...), ...); }, couple_fields());
+        visit_models(f, std::make_index_sequence<ContactModels::count>{}, first, lists...);
+    }
+    template <typename F, std::size_t... M, typename First, typename... Lists>
+    static void visit_models(F& f, std::index_sequence<M...>, First& first, Lists&... lists) {
+        (visit_history<M>(f, first, lists...), ...);
+    }
+    template <std::size_t M, typename F, typename First, typename... Lists>
+    static void visit_history(F& f, First& first, Lists&... lists) {
+        if (!first.uses_model(M)) return;
+        using History = std::tuple_element_t<M, ContactModels::Histories<D>>;
+        std::apply([&](const auto&... field) { (f(field, std::get<M>(first.history), std::get<M>(lists.history)...), ...); },
+                   History::fields());
+    }
+    /// Hold the groups of `bits`: the new arrays are sized to the list with fresh values.
+    void adopt(std::uint32_t bits) {
+        const std::size_t n = size();
+        used_ = bits;
+        resize(n);
     }
 };
 

@@ -3,8 +3,8 @@
 // a strength R is N/m, a force is N/m (the paper's k = 20 GPa, R_n = 0.1 MN/m). In 3D, k is N/m and R is N.
 #pragma once
 
+#include <cstdint>
 #include <string>
-#include <vector>
 
 #include "core/vec.hpp"
 
@@ -17,8 +17,9 @@ struct Material {
     real rotational_damping = 0.0;       ///< alpha^r of Eq. (16), in [0, 1)
 };
 
-/// The elastic perfectly brittle contact of Eqs. (13)-(14), with Coulomb friction once unbonded.
-/// One spring per contact: k_n is the stiffness of the contact itself, not of each particle in series.
+/// The parameters of one pair of materials: the elastic perfectly brittle contact of Eqs. (13)-(14), with Coulomb
+/// friction once unbonded (the brittle model's parameters, contact/brittle.hpp). One spring per contact: k_n is
+/// the stiffness of the contact itself, not of each particle in series.
 struct ContactParams {
     real normal_stiffness = 0.0;       ///< k_n [N/m] (2D: Pa = N/m per m), Eq. (13)
     real shear_stiffness = 0.0;        ///< k_t [N/m] (2D: Pa), Eq. (13)
@@ -26,26 +27,10 @@ struct ContactParams {
     real bond_tensile_strength = 0.0;  ///< R_n [N] (2D: N/m), Eq. (14)
     real bond_shear_strength = 0.0;    ///< R_t [N] (2D: N/m), Eq. (14)
     bool defined = false;              ///< set by InteractionTable::set
-};
-
-/// Contact parameters per unordered pair of materials, indexed by material index.
-class InteractionTable {
-public:
-    void resize(int material_count) { n_ = material_count; table_.assign(std::size_t(n_) * n_, ContactParams{}); }
-    int material_count() const { return n_; }
-    void set(int a, int b, ContactParams p) {
-        p.defined = true;
-        table_[index(a, b)] = p;
-        table_[index(b, a)] = p;
-    }
-    const ContactParams& get(int a, int b) const { return table_[index(a, b)]; }
-    int pair_index(int a, int b) const { return int(index(a, b)); }
-    const ContactParams& by_pair_index(int k) const { return table_[std::size_t(k)]; }
-
-private:
-    std::size_t index(int a, int b) const { return std::size_t(a) * n_ + b; }
-    int n_ = 0;
-    std::vector<ContactParams> table_;
+    /// The pair's contact model, its number in contact/contact_models.hpp (0: the paper's brittle law). A model
+    /// other than the brittle law keeps its own parameters in InteractionTable::parameters<Model>; this row then
+    /// holds its linear contact (k_n, k_t, mu) and no bond strengths.
+    std::uint8_t model = 0;
 };
 
 }  // namespace rockdem

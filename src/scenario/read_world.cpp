@@ -64,12 +64,44 @@ void read_materials(TableReader& root, World<D>& w) {
     }
 }
 
-/// [[interactions]]
+/// One [[interactions]] table's parameters for model M, as M declares them (contact/contact_model.hpp): each key in
+/// its range, with its default. A key of another model is refused by name.
+template <int D, typename M>
+typename M::Parameters read_model_parameters(TableReader& c) {
+    for (std::size_t other = 0; other < ContactModels::count; ++other)
+        with_contact_model(other, [&](auto model) {
+            using N = decltype(model);
+            for (const auto& q : N::parameters) {
+                bool mine = false;
+                for (const auto& own : M::parameters) mine = mine || std::string(own.key) == q.key;
+                if (mine || !c.has(q.key)) continue;
+                std::string keys;
+                for (const auto& own : M::parameters) keys += (keys.empty() ? "" : ", ") + std::string(own.key);
+                c.fail(q.key, fmt::format("is a parameter of model \"{}\", not of this interaction's model \"{}\" (whose "
+                                          "parameters are {})",
+                                          N::name, M::name, keys));
+            }
+        });
+    typename M::Parameters p{};
+    std::map<std::string, real> given;  // each key's value in the file's unit, for the defaults "same as"
+    for (const auto& q : M::parameters) {
+        const Range range{q.min, q.max, q.min_open, q.max_open, q.unit(D)};
+        std::optional<real> fallback;
+        if (q.fallback_rule == ParameterDefault::Value) fallback = q.fallback;
+        if (q.fallback_rule == ParameterDefault::SameAs) fallback = given.at(q.same_as);
+        const real v = given[q.key] = c.number(q.key, range, fallback);
+        p.*q.member = q.to_member == 1 ? v : v * q.to_member;
+    }
+    return p;
+}
+
+/// [[interactions]]: per pair of materials, its contact model (`model`, the registry's names, contact/contact_models.hpp)
+/// and that model's parameters.
 template <int D>
 void read_interactions(TableReader& root, World<D>& w) {
     const std::string& file = root.file();
-    const char* stiffness_unit = D == 2 ? "Pa (N/m per m of thickness)" : "N/m";
-    const char* strength_unit = D == 2 ? "N/m (per m of thickness)" : "N";
+    std::vector<std::string> models;
+    ContactModels::for_each([&](auto model, std::size_t) { models.push_back(decltype(model)::name); });
     int interaction_index = 0;
     std::map<std::pair<Index, Index>, std::pair<int, std::string>> interaction_of_pair;  // -> (index, file:line)
     for (const toml::table* t : tables(root, "interactions", true)) {
@@ -91,14 +123,13 @@ void read_interactions(TableReader& root, World<D>& w) {
                                             "already does (in either order); give one interaction per pair of materials",
                                             interaction_index - 1, w.materials[std::size_t(ab[0])].name,
                                             w.materials[std::size_t(ab[1])].name, first->second.first, first->second.second));
-        ContactParams p;
-        p.normal_stiffness = c.number("normal_stiffness", normal_stiffness(stiffness_unit));
-        p.shear_stiffness = c.number("shear_stiffness", shear_stiffness(stiffness_unit), p.normal_stiffness);
-        p.friction_coefficient = c.number("friction_coefficient", kFriction, 0.0);
-        p.bond_tensile_strength = c.number("bond_tensile_strength", bond_strength(strength_unit), 0.0);
-        p.bond_shear_strength = c.number("bond_shear_strength", bond_strength(strength_unit), 0.0);
-        c.finish();
-        w.set_interaction(ab[0], ab[1], p);
+        const int model = find_contact_model(c.choice("model", models, Brittle::name));
+        with_contact_model(std::size_t(model), [&](auto m) {
+            using M = decltype(m);
+            const typename M::Parameters p = read_model_parameters<D, M>(c);
+            c.finish();
+            w.interactions.template set_model<M>(ab[0], ab[1], p);
+        });
     }
 }
 

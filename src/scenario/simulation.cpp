@@ -182,21 +182,6 @@ void merge_history(const std::string& target, const std::string& kept, const std
     if (ec) throw RunError("cannot rename " + tmp + " to " + target + ": " + ec.message());
 }
 
-/// The interaction parameters a script may change, with their ranges (docs/scenario_format.md).
-struct EditableParameter {
-    const char* name;
-    real ContactParams::*field;
-    real lo, hi;
-    bool stiffness;  ///< the critical time step depends on it
-};
-constexpr EditableParameter kInteractionParameters[] = {
-    {"normal_stiffness", &ContactParams::normal_stiffness, 1, 1e16, true},
-    {"shear_stiffness", &ContactParams::shear_stiffness, 0, 1e16, true},
-    {"friction_coefficient", &ContactParams::friction_coefficient, 0, 100, false},
-    {"bond_tensile_strength", &ContactParams::bond_tensile_strength, 0, 1e20, false},
-    {"bond_shear_strength", &ContactParams::bond_shear_strength, 0, 1e20, false},
-};
-
 }  // namespace
 
 // ======================================================================================================
@@ -619,26 +604,33 @@ public:
         const Index ma = material_index(a, key), mb = material_index(b, key);
         if (!world_.interactions.get(ma, mb).defined)
             throw InputError("", key, fmt::format("materials '{}' and '{}' have no [[interactions]] entry", a, b));
-        const EditableParameter* e = nullptr;
-        std::string names;
-        for (const auto& c : kInteractionParameters) {
-            if (parameter == c.name) e = &c;
-            names += (names.empty() ? "" : ", ") + std::string(c.name);
-        }
-        if (!e) throw InputError("", key, "not an editable parameter (editable: " + names + ")");
-        if (!(value >= e->lo && value <= e->hi))
-            throw InputError("", key, fmt::format("{} is outside [{:g}, {:g}]", value, e->lo, e->hi));
-        const ContactParams before = world_.interactions.get(ma, mb);
-        ContactParams changed = before;
-        changed.*(e->field) = value;
-        world_.set_interaction(ma, mb, changed);
-        if (!e->stiffness) return;
-        try {
-            world_.reset_time_step();  // Eqs. (10)-(11) with the new stiffness
-        } catch (const InputError& err) {
-            world_.set_interaction(ma, mb, before);
-            throw InputError("", key, std::string(err.what()));
-        }
+        // The pair's model's parameters that a script may change, with their ranges (contact/contact_models.hpp).
+        with_contact_model(world_.interactions.get(ma, mb).model, [&](auto model) {
+            using M = decltype(model);
+            const ModelParameter<typename M::Parameters>* e = nullptr;
+            std::string names;
+            for (const auto& q : M::parameters) {
+                if (!q.editable) continue;
+                if (parameter == q.key) e = &q;
+                names += (names.empty() ? "" : ", ") + std::string(q.key);
+            }
+            if (!e) throw InputError("", key, fmt::format("not an editable parameter of model \"{}\" (editable: {})", M::name, names));
+            if (!std::isfinite(value) || !e->contains(value))
+                throw InputError("", key, fmt::format("{} is outside {}{:g}, {:g}{}", value, e->min_open ? "(" : "[", e->min, e->max,
+                                                      e->max_open ? ")" : "]"));
+            const int pair = world_.interactions.pair_index(ma, mb);
+            const typename M::Parameters before = world_.interactions.template parameters<M>(pair);
+            typename M::Parameters changed = before;
+            changed.*(e->member) = e->to_member == 1 ? value : value * e->to_member;
+            world_.interactions.template set_model<M>(ma, mb, changed);
+            if (!e->stiffness) return;
+            try {
+                world_.reset_time_step();  // Eqs. (10)-(11) with the new stiffness
+            } catch (const InputError& err) {
+                world_.interactions.template set_model<M>(ma, mb, before);
+                throw InputError("", key, std::string(err.what()));
+            }
+        });
     }
 
     void set_material_parameter(const std::string& material, const std::string& parameter, real value) override {

@@ -8,7 +8,7 @@
 #include <numbers>
 #include <random>
 
-#include "contact/contact_law.hpp"
+#include "contact/brittle.hpp"
 
 namespace rockdem::test {
 namespace {

@@ -31,7 +31,8 @@ void insert_bond_one_by_one(World<D>& w, Index a, Index b) {
     } else {
         ContactList<D> merged;
         for (std::size_t q = 0; q < k; ++q) merged.push_back_copy(c, q);
-        merged.push_back(a, b, w.interactions.pair_index(w.particles.material[a], w.particles.material[b]));
+        const int pair = w.interactions.pair_index(w.particles.material[a], w.particles.material[b]);
+        merged.push_back(a, b, pair, w.interactions.slot_state(pair));
         merged.state.back() = kBonded | kFresh;
         for (std::size_t q = k; q < c.size(); ++q) merged.push_back_copy(c, q);
         c = std::move(merged);

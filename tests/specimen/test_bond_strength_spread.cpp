@@ -7,7 +7,7 @@
 #include <cmath>
 #include <vector>
 
-#include "contact/contact_law.hpp"
+#include "contact/brittle.hpp"
 #include "core/error.hpp"
 #include "scenario/scenario_file.hpp"
 #include "specimen/bond_strength_spread.hpp"

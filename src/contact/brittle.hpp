@@ -1,13 +1,15 @@
-// The elastic perfectly brittle bonded contact, Eqs. (12)-(14), and the compression-only Coulomb contact
-// that replaces it once the bond has broken. Stateless kernels: the caller passes one pair's geometry and
-// its history (state bits, tangential spring), and receives the force on particle i.
+// The paper's contact model, "brittle" (the default of [[interactions]] model): the elastic perfectly brittle
+// bonded contact, Eqs. (12)-(14), and the compression-only Coulomb contact that replaces it once the bond has
+// broken. Stateless kernels: the caller passes one pair's geometry and its history (state bits, tangential
+// spring), and receives the force on particle i. The model's declaration (contact/contact_model.hpp) is at the end.
 #pragma once
 
 #include <cmath>
 #include <cstdint>
 
+#include "contact/contact_model.hpp"
 #include "core/vec.hpp"
-#include "model/contact_list.hpp"
+#include "model/contact_state.hpp"
 #include "model/material.hpp"
 
 namespace rockdem {
@@ -187,6 +189,49 @@ template <int D>
     state = s;
     return r;
 }
+
+/// The declaration of the brittle model. Its parameters are the table's own row (ContactParams); its history is
+/// the contact list's shared fields (d0, the strength factor, u_t, F_n: model/contact_list.hpp), which every
+/// model's linear contact uses, so it adds none. Its law is inlined into the pair loop and the 3D SIMD lanes
+/// (elastic_brittle_contact); a break is logged with the trial F_n and |F_T| (BondBreak, engine/world.hpp).
+struct Brittle {
+    static constexpr const char* name = "brittle";
+    using Parameters = ContactParams;
+    template <int D>
+    using History = NoHistory;
+    static constexpr bool carries_moment = false;
+    static constexpr bool walls = true;  ///< it acts between a particle and a wall too
+    static constexpr const char* kStiffness2D = "Pa (N/m per m of thickness)";
+    static constexpr const char* kStrength2D = "N/m (per m of thickness)";
+    /// The keys of [[interactions]], Eqs. (13)-(14).
+    static constexpr ModelParameter<ContactParams> parameters[] = {
+        {"normal_stiffness", &ContactParams::normal_stiffness, kStiffness2D, "N/m", 1, 1e16, false, false,
+         ParameterDefault::Required, 0, nullptr, 1, true, true},
+        {"shear_stiffness", &ContactParams::shear_stiffness, kStiffness2D, "N/m", 0, 1e16, false, false,
+         ParameterDefault::SameAs, 0, "normal_stiffness", 1, true, true},
+        {"friction_coefficient", &ContactParams::friction_coefficient, "", "", 0, 100, false, false,
+         ParameterDefault::Value, 0, nullptr, 1, true, false},
+        {"bond_tensile_strength", &ContactParams::bond_tensile_strength, kStrength2D, "N", 0, 1e20, false, false,
+         ParameterDefault::Value, 0, nullptr, 1, true, false},
+        {"bond_shear_strength", &ContactParams::bond_shear_strength, kStrength2D, "N", 0, 1e20, false, false,
+         ParameterDefault::Value, 0, nullptr, 1, true, false},
+    };
+    /// The row of the interaction table: the parameters themselves.
+    static ContactParams contact_params(const Parameters& p) { return p; }
+    /// Whether bonding (bond_touching_pairs) makes bonds of this pair: it has a bond strength.
+    static bool bonds(const ContactParams& c, const Parameters&) {
+        return c.bond_tensile_strength > 0 || c.bond_shear_strength > 0;
+    }
+    /// The springs of the critical time step (Eqs. 10-11): k_n and k_t; no rotational spring.
+    static ContactStiffness time_step_stiffness(const ContactParams& c, const Parameters&, real, real, int) {
+        return {c.normal_stiffness, c.shear_stiffness, 0, 0};
+    }
+    /// The energy of slot k's springs (spring_energy).
+    template <int D, typename List>
+    static real energy(const ContactParams& c, const Parameters&, const List& list, std::size_t k) {
+        return spring_energy<D>(c, list.normal_force[k], list.shear_displacement[k]);
+    }
+};
 
 inline const char* break_mode_name(BreakMode m) {
     switch (m) {
