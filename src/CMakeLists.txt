@@ -17,6 +17,11 @@ add_library(rockdem_engine STATIC
   specimen/packing.cpp
   specimen/bond_strength_spread.cpp
   engine/world.cpp
+  engine/world_building.cpp
+  engine/world_neighbours.cpp
+  engine/world_numbering.cpp
+  engine/world_observables.cpp
+  engine/world_walls.cpp
   engine/confining_pressure.cpp
   engine/simd_lanes.cpp
   engine/tool_wear.cpp

@@ -5,6 +5,11 @@
 
 namespace rockdem {
 
+/// Below this many items a loop of the time step runs on the calling thread: for small worlds the cost of
+/// starting a parallel region (several per step, and far more when the cores are oversubscribed) exceeds the
+/// work. The result does not depend on it (each item is computed and stored independently, in a fixed order).
+inline constexpr long kMinParallelItems = 1024;
+
 void set_thread_count(int threads);  ///< no effect in a build without OpenMP
 int thread_count();                  ///< 1 in a build without OpenMP
 

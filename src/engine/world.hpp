@@ -196,7 +196,6 @@ private:
     void compute_clearances();
     bool contact_list_still_valid(real max_move, real max_wall_move) const;
     void check_time_step_after_rebuild();
-    real wall_contact_geometry(std::size_t k, ContactGeometry<D>& g, Vec<D>& point, bool& active) const;
     bool closest_point_on_primitive(Index prim, const Vec<D>& x, ClosestPoint<D>& cp) const;
     /// Centre-to-primitive distance of x, given its closest point cp on the primitive (signed for a plane).
     real primitive_distance(Index prim, const Vec<D>& x, const ClosestPoint<D>& cp) const;
