@@ -5,7 +5,7 @@
 // The common case, which the lanes cover: an intact bond that does not break this step, its spring rotated by the
 // small-angle rule of rotate_into_contact_plane (or a spring of zero length), and a pair with no bond that lies
 // apart. A group of W slots with any other lane (a bond that breaks, an unbonded pair in contact, a spring turned
-// by more than about 0.06 degrees in a step, coincident centres) writes nothing and is handed back whole to the
+// by more than about 0.06 degrees in a step, coincident centres, a slot of another contact model: kOtherModel) writes nothing and is handed back whole to the
 // scalar pair loop, which is the reference: World::compute_pair_forces in engine/world.cpp.
 #pragma once
 #pragma GCC diagnostic push
@@ -117,7 +117,8 @@ template <int W>
     const M tensile_break = normal_force > factor * tensile_strength;           // Eq. (14)
     const M shear_break = dot(shear, shear) > shear_limit * shear_limit;         // Eq. (14)
     const M bond_needs_scalar = ~(zero_spring | small_turn) | tensile_break | shear_break;
-    const M needs_scalar = (distance == 0) | (~bonded & ~apart) | (bonded & bond_needs_scalar);
+    const M other_model = (bits & std::int64_t(kOtherModel)) != 0;  // not the brittle law: its own law, scalar
+    const M needs_scalar = other_model | (distance == 0) | (~bonded & ~apart) | (bonded & bond_needs_scalar);
     if (any<W>(needs_scalar)) return false;
 
     // Write the slots: a bond's force, or an emptied slot (as ContactList::separate).

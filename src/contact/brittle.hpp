@@ -8,15 +8,15 @@
 #include <cstdint>
 
 #include "contact/contact_model.hpp"
+#include "contact/pair_kinematics.hpp"
 #include "core/vec.hpp"
 #include "model/contact_state.hpp"
 #include "model/material.hpp"
 
 namespace rockdem {
 
-enum class BreakMode : std::uint8_t { None = 0, Tensile = 1, Shear = 2, TensileAndShear = 3 };
 
-/// Geometry of one pair at step n.
+/// Geometry of one pair at step n: what the brittle law reads of the pair's kinematics (brittle_geometry).
 template <int D>
 struct ContactGeometry {
     Vec<D> normal{};            ///< n, unit vector from i towards j (or towards the wall)
@@ -25,29 +25,14 @@ struct ContactGeometry {
     Tangential<D> tangential_increment{};  ///< Delta u_t: relative tangential displacement of j w.r.t. i in the last step [m]
 };
 
-/// The tangent of a 2D pair, t = (-n_y, n_x): n turned a quarter turn anticlockwise, so that n x t = 1.
-inline Vec2 tangent_of(const Vec2& n) { return Vec2{{-n[1], n[0]}}; }
+template <int D>
+[[gnu::always_inline]] inline ContactGeometry<D> brittle_geometry(const PairKinematics<D>& k) {
+    return {k.normal, k.distance, k.contact_distance, k.tangential_increment};
+}
+
 /// A tangential quantity as a vector of the plane: s t in 2D, the vector itself in 3D.
 inline Vec2 in_contact_plane(real s, const Vec2& n) { return s * tangent_of(n); }
 inline Vec3 in_contact_plane(const Vec3& u, const Vec3&) { return u; }
-/// The tangential part of a vector a: a.t in 2D, a - (a.n) n in 3D.
-inline real tangential_part(const Vec2& a, const Vec2& n) { return dot(a, tangent_of(n)); }
-inline Vec3 tangential_part(const Vec3& a, const Vec3& n) { return a - dot(a, n) * n; }
-/// W x n for a spin W, as a tangential quantity (it lies in the contact plane): in 2D W x n = W t, so its
-/// length along t is W itself; in 3D the cross product.
-inline real spin_cross_normal(real spin, const Vec2&) { return spin; }
-inline Vec3 spin_cross_normal(const Vec3& spin, const Vec3& n) { return cross(spin, n); }
-
-/// What the law returns for one pair.
-template <int D>
-struct ContactResponse {
-    Vec<D> force_on_i{};       ///< F = n F_n + F_T, Eq. (12)
-    real normal_force = 0;     ///< F_n, positive in tension
-    Tangential<D> shear_force{};  ///< F_T (2D: along t, so that the torque on i is its lever times this)
-    BreakMode broke = BreakMode::None;
-    real normal_force_at_break = 0;  ///< trial F_n when the bond broke
-    real shear_force_at_break = 0;   ///< trial |F_T| when the bond broke
-};
 
 /// Bring the stored tangential spring of a 3D pair into the current contact plane (the pair may have
 /// rotated), keeping its length. A 2D spring needs nothing: it is kept as its length along the tangent t,
@@ -233,13 +218,5 @@ struct Brittle {
     }
 };
 
-inline const char* break_mode_name(BreakMode m) {
-    switch (m) {
-        case BreakMode::Tensile: return "tensile";
-        case BreakMode::Shear: return "shear";
-        case BreakMode::TensileAndShear: return "tensile+shear";
-        default: return "none";
-    }
-}
 
 }  // namespace rockdem

@@ -7,6 +7,13 @@
 //     applied over these fields (model/contact_list.hpp), and a model's arrays stay empty unless the run uses it;
 //   - its law, its stiffness for the critical time step (Eqs. 10-11), its stored energy, its break rule and its
 //     crack-log record (contact/brittle.hpp is the first one).
+// The members the engine uses, for a model M (see Brittle):
+//   name, Parameters, parameters[], History<D>, carries_moment, walls (whether it may act between a particle and a
+//   wall), contact_params(p) (its linear contact: the interaction table's row), bonds(row, p) (whether bonding
+//   makes bonds of the pair), time_step_stiffness(row, p, r_i, r_j, D), energy<D>(row, p, list, k), and, for every
+//   model but the brittle law (which the pair loop and the SIMD lanes inline),
+//   pair_force<D>(row, p, PairKinematics<D>, r_i, r_j, ModelSlot<D, History<D>>) -> PairOutcome<D>, called once per
+//   step for each of its slots that may carry a force (bonded, or closer than the touching distance).
 #pragma once
 
 #include <cstdint>
@@ -14,9 +21,52 @@
 #include <type_traits>
 #include <vector>
 
+#include "contact/pair_kinematics.hpp"
 #include "core/vec.hpp"
 
 namespace rockdem {
+
+enum class BreakMode : std::uint8_t { None = 0, Tensile = 1, Shear = 2, TensileAndShear = 3 };
+
+inline const char* break_mode_name(BreakMode m) {
+    switch (m) {
+        case BreakMode::Tensile: return "tensile";
+        case BreakMode::Shear: return "shear";
+        case BreakMode::TensileAndShear: return "tensile+shear";
+        default: return "none";
+    }
+}
+
+/// What the law returns for one pair.
+template <int D>
+struct ContactResponse {
+    Vec<D> force_on_i{};       ///< F = n F_n + F_T, Eq. (12)
+    real normal_force = 0;     ///< F_n, positive in tension
+    Tangential<D> shear_force{};  ///< F_T (2D: along t, so that the torque on i is its lever times this)
+    BreakMode broke = BreakMode::None;
+    real normal_force_at_break = 0;  ///< trial F_n when the bond broke
+    real shear_force_at_break = 0;   ///< trial |F_T| when the bond broke
+};
+
+/// What a model's law gives one slot besides the response: the couple on i beyond the moments of the force about
+/// the lever arms [N m] (2D: N m/m; j receives -couple); zero for a model that carries no moment.
+template <int D>
+struct PairOutcome {
+    ContactResponse<D> response;
+    Spin<D> couple{};
+};
+
+/// What a model's law (Model::pair_force, for a model other than the brittle law) reads and writes of one slot of
+/// the particle pairs: the shared fields and the model's own history (its arrays at slot k).
+template <int D, typename History>
+struct ModelSlot {
+    std::size_t k;
+    std::uint8_t& state;                   ///< ContactStateBits (kBonded: the model's bond is intact)
+    Tangential<D>& shear_displacement;     ///< u_t of the linear contact [m]
+    real bond_length;                      ///< d0 [m]
+    real strength_factor;                  ///< the bond's strength factor (issue 4's spread; 1: the pair's values)
+    History& history;
+};
 
 /// How a per-slot value changes when the pair's two ends trade places (a renumbering makes i > j, so that i and
 /// j are swapped to keep i < j): the pair's normal and its relative motion reverse.

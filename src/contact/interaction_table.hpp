@@ -68,6 +68,12 @@ public:
     std::uint8_t slot_state(int k) const {
         return table_[std::size_t(k)].model == model_number<Brittle>() ? std::uint8_t(0) : std::uint8_t(kOtherModel);
     }
+    /// f(Model{}, row, parameters) for pair index k, with its model's type and own parameters.
+    template <typename F>
+    void with_model(int k, F&& f) const {
+        const ContactParams& row = table_[std::size_t(k)];
+        with_contact_model(row.model, [&](auto model) { f(model, row, parameters<decltype(model)>(k)); });
+    }
     /// Whether some defined pair uses model number m.
     bool uses_model(std::size_t m) const {
         for (const ContactParams& p : table_)

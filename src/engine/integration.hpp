@@ -49,6 +49,9 @@ struct GatherArrays {
     real dt;
     Index count;  ///< particles
     const Vec<D>* external_force = nullptr;  ///< per particle: the confining pressure's force; null when off
+    /// 3D, per pair slot: the couple on i beyond the lever arms' moments (ContactList::couple; j receives -couple);
+    /// null unless a contact model that carries a moment is in use.
+    const Spin<D>* pair_couple = nullptr;
 };
 
 /// Ask for the cache line holding *p. GCC deletes a loop of __builtin_prefetch alone as a loop without side
@@ -73,7 +76,8 @@ inline void prefetch_loads_of(const GatherArrays<3>& a, Index p) {
 /// The resultant force and torque on particle p: its slots in a fixed order, the slot order (its pairs as j come
 /// first in the list, then its run of pairs as i), then its walls, then gravity, then the confining pressure. Two plain loops for the pairs: no
 /// side to look up per record.
-template <int D>
+/// kCouples (3D): each pair slot's couple (a.pair_couple) is added after its torque.
+template <int D, bool kCouples = false>
 [[gnu::always_inline]] inline void sum_loads(const GatherArrays<D>& a, Index p, Vec<D>& f, Spin<D>& t) {
     f = Vec<D>{};
     t = Spin<D>{};
@@ -81,11 +85,13 @@ template <int D>
         const PairLoad<D>& l = a.pair_load[a.as_j[s]];
         f -= l.force;  // j receives -F
         t += l.torque_on(1);
+        if constexpr (kCouples) t -= a.pair_couple[a.as_j[s]];  // j receives -couple
     }
     for (Index k = a.as_i_start[p]; k < a.as_i_start[p + 1]; ++k) {
         const PairLoad<D>& l = a.pair_load[k];
         f += l.force;
         t += l.torque_on(0);
+        if constexpr (kCouples) t += a.pair_couple[k];
     }
     for (Index s = a.wall_start[p]; s < a.wall_start[p + 1]; ++s) {
         const PairLoad<D>& l = a.wall_load[a.wall_entry[s]];

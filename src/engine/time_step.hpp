@@ -4,6 +4,7 @@
 // of inertia are shared equally among its Z contacts (the element eigenvalue bound): then no frequency of
 // the assembly exceeds the largest pair frequency
 //   w_n^2 = k_n (Z_i/m_i + Z_j/m_j),   w_t^2 = k_t (Z_i/m_i + Z_j/m_j + Z_i r_i^2/I_i + Z_j r_j^2/I_j),
+// and, for a contact model with rotational springs k_r (a bond's bending k_n I and twist k_s J), w_r^2 = k_r (Z_i/I_i + Z_j/I_j),
 // with r the lever arm to the contact point (r + gap/2 for a bond made across a gap).
 // A wall or an immovable particle contributes no terms (infinite mass).
 #pragma once
@@ -19,6 +20,7 @@ namespace rockdem {
 struct PairSide {
     real contacts_per_mass = 0;     ///< Z / m
     real contacts_per_inertia = 0;  ///< Z r^2 / I
+    real contacts_per_rotational_inertia = 0;  ///< Z / I (a rotational spring: a bond that carries a moment)
 };
 
 /// Square of the highest natural frequency of one contact pair, normal or tangential-rotational.
@@ -27,6 +29,12 @@ inline real pair_frequency_squared(real normal_stiffness, real shear_stiffness, 
     const real w_n2 = normal_stiffness * translational;
     const real w_t2 = shear_stiffness * (translational + a.contacts_per_inertia + b.contacts_per_inertia);
     return std::max(w_n2, w_t2);
+}
+
+/// Square of the highest rotational frequency of a pair with a rotational spring of stiffness k_r [N m/rad]
+/// (bending or twisting, the larger), w_r^2 = k_r (Z_i/I_i + Z_j/I_j).
+inline real rotational_frequency_squared(real rotational_stiffness, const PairSide& a, const PairSide& b) {
+    return rotational_stiffness * (a.contacts_per_rotational_inertia + b.contacts_per_rotational_inertia);
 }
 
 /// Eq. (11): dt_cr = 2 / w_max.

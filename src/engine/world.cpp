@@ -156,8 +156,10 @@ real World<D>::critical_time_step() const {
         if (c == Constraint::Fixed || c == Constraint::PrescribedVelocity) continue;  // kinematic: infinite mass
         const real zp = std::max(1, z[p]);
         if (c == Constraint::Free) side[p].contacts_per_mass = zp / particles.mass[p];  // pinned: no translation
-        if (!particles.rotation_locked[p])
+        if (!particles.rotation_locked[p]) {
             side[p].contacts_per_inertia = zp * particles.radius[p] * particles.radius[p] / particles.inertia[p];
+            side[p].contacts_per_rotational_inertia = zp / particles.inertia[p];
+        }
     }
     real w2 = 0;
     for (std::size_t k = 0; k < contacts.size(); ++k) {
@@ -175,7 +177,17 @@ real World<D>::critical_time_step() const {
                 b.contacts_per_inertia *= sj * sj;
             }
         }
-        w2 = std::max(w2, pair_frequency_squared(p.normal_stiffness, p.shear_stiffness, a, b));
+        if (!(contacts.state[k] & kOtherModel)) {
+            w2 = std::max(w2, pair_frequency_squared(p.normal_stiffness, p.shear_stiffness, a, b));
+            continue;
+        }
+        // Another contact model: its springs (Model::time_step_stiffness), rotational ones included.
+        interactions.with_model(contacts.pair[k], [&](auto model, const ContactParams& row, const auto& mp) {
+            const ContactStiffness s =
+                decltype(model)::time_step_stiffness(row, mp, particles.radius[i], particles.radius[j], D);
+            w2 = std::max(w2, pair_frequency_squared(s.normal, s.shear, a, b));
+            w2 = std::max(w2, rotational_frequency_squared(std::max(s.bending, s.twist), a, b));
+        });
     }
     for (std::size_t k = 0; k < wall_contacts.size(); ++k) {
         const ContactParams& p = interactions.by_pair_index(wall_contacts.pair[k]);
@@ -254,42 +266,30 @@ long World<D>::compute_pair_forces(const PairArrays<D>& arrays, std::size_t begi
             __builtin_prefetch(&x[ahead]), __builtin_prefetch(&v[ahead]), __builtin_prefetch(&w[ahead]);
         }
         const Index i = first[k], j = second[k];
-        const Vec<D> d = x[j] - x[i];
-        const real distance = norm(d);
-        // A pair bonded while overlapping (a packing denser than its discs allow) keeps its installation
-        // distance d0 as the touching distance after the bond breaks, so that the packing's overlaps never
-        // turn into pre-stress, bonded or broken.
         const real d0 = bond_length[k];
-        const real contact_distance = d0 > 0 ? std::min(r[i] + r[j], d0) : r[i] + r[j];
-        const bool may_touch = (state[k] & kBonded) || distance < contact_distance;
-        if (!may_touch || distance == 0) {  // apart and unbonded: no force, no spring (ContactList::separate)
+        const PairSeparation<D> separation = pair_separation(x[i], x[j], r[i], r[j], d0);
+        const bool may_touch = (state[k] & kBonded) || separation.distance < separation.contact_distance;
+        if (!may_touch || separation.distance == 0) {  // apart and unbonded: no force, no spring (ContactList::separate)
             state[k] = std::uint8_t(state[k] & ~(kTouching | kFresh));
             spring[k] = Tangential<D>{};
             normal_force[k] = 0;
             load[k] = PairLoad<D>{};
             continue;
         }
-        const Vec<D> normal = d / distance;
-        // The contact point, the middle of the overlap (or of the gap of a stretched bond), lies on the line of
-        // centres at x_i + a_i n = x_j - a_j n: the lever lengths a_i, a_j are all the law and the torques need.
-        const real overlap = r[i] + r[j] - distance;  // geometric overlap (negative: a gap)
-        const real lever_i = r[i] - 0.5 * overlap, lever_j = r[j] - 0.5 * overlap;  // centres to the point, along n
-        // The spring's increment: the tangential part of the relative velocity of j with respect to i at the
-        // contact point, over the last step (v^(n-1/2)), times dt. The arms are a_i n and -a_j n, so the spins
-        // add w_j x (-a_j n) - w_i x (a_i n) = -(a_i w_i + a_j w_j) x n, already in the contact plane.
-        const Spin<D> lever_spin = lever_i * w[i] + lever_j * w[j];
-        const Tangential<D> increment =
-            (tangential_part(v[j] - v[i], normal) - spin_cross_normal(lever_spin, normal)) * dt;
-        const ContactGeometry<D> g{normal, distance, contact_distance, increment};
-        const ContactResponse<D> res = elastic_brittle_contact(params[pair[k]], g, d0, spring[k],
+        const PairKinematics<D> kin = pair_kinematics(separation, r[i], r[j], v[i], v[j], w[i], w[j], dt);
+        if (state[k] & kOtherModel) [[unlikely]] {  // the pair's interaction has another contact model
+            breaks += compute_model_pair_force(k, kin);
+            continue;
+        }
+        const ContactResponse<D> res = elastic_brittle_contact(params[pair[k]], brittle_geometry(kin), d0, spring[k],
                                                               state[k], real(strength_factor[k]));
         normal_force[k] = res.normal_force;
         // Both lever arms lie along n, so the torques are the lever lengths times n x F: in 2D that is F_T (n x t
         // = 1), in 3D one cross product (a record of one cache line).
         if constexpr (D == 2)
-            load[k] = {res.force_on_i, {lever_i * res.shear_force, lever_j * res.shear_force}};
+            load[k] = {res.force_on_i, {kin.lever_i * res.shear_force, kin.lever_j * res.shear_force}};
         else
-            load[k] = {res.force_on_i, cross(normal, res.force_on_i), {lever_i, lever_j}};
+            load[k] = {res.force_on_i, cross(kin.normal, res.force_on_i), {kin.lever_i, kin.lever_j}};
         if (res.broke != BreakMode::None) {
             break_mode[k] = std::uint8_t(res.broke);
             break_normal_force[k] = res.normal_force_at_break;
@@ -298,6 +298,42 @@ long World<D>::compute_pair_forces(const PairArrays<D>& arrays, std::size_t begi
         }
     }
     return breaks;
+}
+
+/// Slot k of a model other than the brittle law (kOtherModel): the model's law, pair_force (contact/contact_model.hpp),
+/// with the slot's kinematics; its load as the brittle law's, and its couple (2D: in the two torques; 3D: in the
+/// couple array, which the gather then adds). Returns 1 if the bond broke. Out of line: the brittle loop stays as it is.
+template <int D>
+[[gnu::noinline]] long World<D>::compute_model_pair_force(std::size_t k, const PairKinematics<D>& kin) {
+    auto& c = contacts;
+    const ContactParams& row = interactions.by_pair_index(c.pair[k]);
+    const Index i = c.i[k], j = c.j[k];
+    long broke = 0;
+    with_contact_model(row.model, [&](auto model) {
+        using M = decltype(model);
+        if constexpr (requires { &M::template pair_force<D>; }) {
+            auto& history = std::get<model_number<M>()>(c.history);
+            ModelSlot<D, typename M::template History<D>> slot{k, c.state[k], c.shear_displacement[k], c.bond_length[k],
+                                                               real(c.bond_strength_factor[k]), history};
+            const PairOutcome<D> out = M::template pair_force<D>(row, interactions.template parameters<M>(c.pair[k]), kin,
+                                                                 particles.radius[i], particles.radius[j], slot);
+            const ContactResponse<D>& res = out.response;
+            c.normal_force[k] = res.normal_force;
+            if constexpr (D == 2) {
+                c.load[k] = {res.force_on_i, {kin.lever_i * res.shear_force + out.couple, kin.lever_j * res.shear_force - out.couple}};
+            } else {
+                c.load[k] = {res.force_on_i, cross(kin.normal, res.force_on_i), {kin.lever_i, kin.lever_j}};
+                c.couple[k] = out.couple;
+            }
+            if (res.broke != BreakMode::None) {
+                break_mode_[k] = std::uint8_t(res.broke);
+                break_normal_force_[k] = res.normal_force_at_break;
+                break_shear_force_[k] = res.shear_force_at_break;
+                broke = 1;
+            }
+        }
+    });
+    return broke;
 }
 
 template <int D>
@@ -370,6 +406,7 @@ GatherArrays<D> World<D>::gather_arrays() {
             particles.orientation.data(), kinetic_energy_h_.data(), settings.gravity, norm2(settings.gravity) != 0,
             settings.damping_form, dt_, particles.size()};
     if (!confining_force_.empty()) a.external_force = confining_force_.data();
+    if (contacts.uses_couple()) a.pair_couple = contacts.couple.data();
     return a;
 }
 
@@ -378,6 +415,17 @@ void World<D>::gather_and_integrate() {
     // One pass over the particles: the sum of the pair slots in a fixed order, gravity, damping and the
     // central differences, each particle independent of the others (one parallel loop, one fork/join).
     const GatherArrays<D> arrays = gather_arrays();
+    // The sum with the pairs' couples (3D, a contact model that carries a moment) is a second instantiation, so
+    // that the brittle law's gather has no test per slot.
+    if (arrays.pair_couple)
+        gather_and_integrate_with<true>(arrays);
+    else
+        gather_and_integrate_with<false>(arrays);
+}
+
+template <int D>
+template <bool kCouples>
+void World<D>::gather_and_integrate_with(const GatherArrays<D>& arrays) {
     const Index n = arrays.count;
 #pragma omp parallel if (n >= kMinParallelItems)
     {
@@ -388,7 +436,7 @@ void World<D>::gather_and_integrate() {
                 if (p + kPrefetchParticles < n) prefetch_loads_of(a, p + kPrefetchParticles);
             Vec<D> f;
             Spin<D> t;
-            sum_loads(a, p, f, t);
+            sum_loads<D, kCouples>(a, p, f, t);
             a.force[p] = f;
             a.torque[p] = t;
             integrate_particle(a, p, f, t);

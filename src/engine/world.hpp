@@ -183,12 +183,16 @@ private:
     /// Slots [begin, end) by the reference law; returns how many bonds broke.
     long compute_pair_forces(const PairArrays<D>& arrays, std::size_t begin, std::size_t end);
     PairArrays<D> pair_arrays();  ///< the pointers of the pair loop
+    /// Slot k of a pair whose model is not the brittle law (kOtherModel), by that model's law; returns 1 if it broke.
+    long compute_model_pair_force(std::size_t k, const PairKinematics<D>& kin);
     void compute_wall_contact_forces();
     void compute_wall_contacts_of_particle(Index p);
     void collect_breakage_events();
     void gather_forces_per_wall();
     void apply_confining_pressure();
     void gather_and_integrate();
+    template <bool kCouples>
+    void gather_and_integrate_with(const GatherArrays<D>& arrays);
     GatherArrays<D> gather_arrays();  ///< the pointers of the gather and the integration
     void move_walls();
 

@@ -122,8 +122,11 @@ long World<D>::bond_touching_pairs(real gap_tolerance) {
     // The grid's pairs come sorted by (i, j), like the contact list: keep the bondable ones, in that order.
     std::size_t kept = 0;
     for (auto [a, b] : pairs) {
-        const ContactParams& p = interactions.get(particles.material[a], particles.material[b]);
-        if (!p.defined || (p.bond_tensile_strength <= 0 && p.bond_shear_strength <= 0)) continue;
+        const int pair = interactions.pair_index(particles.material[a], particles.material[b]);
+        if (!interactions.by_pair_index(pair).defined) continue;
+        bool bonds = false;  // the pair's model makes bonds (the brittle law: it has a bond strength)
+        interactions.with_model(pair, [&](auto model, const ContactParams& row, const auto& mp) { bonds = decltype(model)::bonds(row, mp); });
+        if (!bonds) continue;
         const real gap = norm(particles.position[b] - particles.position[a]) - particles.radius[a] - particles.radius[b];
         if (gap > gap_tolerance) continue;
         pairs[kept++] = {a, b};

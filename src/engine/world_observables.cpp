@@ -16,8 +16,15 @@ template <int D>
 real World<D>::elastic_energy() const {
     real e = 0;
     for (const ContactList<D>* list : {&contacts, &wall_contacts})
-        for (std::size_t k = 0; k < list->size(); ++k)
-            e += spring_energy<D>(interactions.by_pair_index(list->pair[k]), list->normal_force[k], list->shear_displacement[k]);
+        for (std::size_t k = 0; k < list->size(); ++k) {
+            if (!(list->state[k] & kOtherModel)) {
+                e += spring_energy<D>(interactions.by_pair_index(list->pair[k]), list->normal_force[k], list->shear_displacement[k]);
+                continue;
+            }
+            interactions.with_model(list->pair[k], [&](auto model, const ContactParams& row, const auto& mp) {
+                e += decltype(model)::template energy<D>(row, mp, *list, k);  // the model's stored energy
+            });
+        }
     return e;
 }
 

@@ -153,7 +153,8 @@ void World<D>::compute_wall_contacts_of_particle(Index i) {
         }
     }
 
-    // 4. The contact law, Eqs. (12)-(14), for the contacts that touch and own their spot.
+    // 4. The contact law, Eqs. (12)-(14), for the contacts that touch and own their spot (walls take the brittle law
+    // only: World::prepare refuses another model with a wall).
     for (Index s = first; s < last; ++s) {
         const std::size_t k = std::size_t(wall_adjacency_[s]);
         const WallTouch& t = wall_touch_[k];
@@ -164,29 +165,20 @@ void World<D>::compute_wall_contacts_of_particle(Index i) {
             continue;
         }
         const auto& wall = walls[primitives[wall_contacts.j[k]].wall];
-        const real overlap = r - t.distance;
-        const real lever = r - 0.5 * overlap;  // centre to the contact point, along n
-        const Vec<D> point = x + lever * t.normal;
-        const Vec<D> wall_velocity = wall.velocity + cross(wall.angular_velocity, point - wall.centre);
-        Tangential<D> increment;
-        if constexpr (D == 2) {  // as for a particle pair: the arm is a n, and w x (a n) = a w t
-            increment = (tangential_part(wall_velocity - v, t.normal) - lever * w) * dt_;
-        } else {
-            const Vec<D> relative_velocity = wall_velocity - (v + cross(w, point - x));
-            increment = tangential_part(relative_velocity, t.normal) * dt_;
-        }
-        const ContactGeometry<D> g{t.normal, t.distance, r, increment};
+        Vec<D> point;
+        const PairKinematics<D> kin = wall_pair_kinematics(t.normal, t.distance, r, x, v, w, wall.velocity,
+                                                           wall.angular_velocity, wall.centre, dt_, point);
         std::uint8_t new_state = wall_contacts.state[k];
-        const ContactResponse<D> res = elastic_brittle_contact(interactions.by_pair_index(wall_contacts.pair[k]), g, 0.0,
-                                                              wall_contacts.shear_displacement[k], new_state);
+        const ContactResponse<D> res = elastic_brittle_contact(interactions.by_pair_index(wall_contacts.pair[k]),
+                                                              brittle_geometry(kin), 0.0, wall_contacts.shear_displacement[k], new_state);
         wall_contacts.state[k] = new_state;
         wall_contacts.normal_force[k] = res.normal_force;
         if constexpr (D == 2)
-            wall_contacts.load[k] = {res.force_on_i, {lever * res.shear_force, 0.0}};
+            wall_contacts.load[k] = {res.force_on_i, {kin.lever_i * res.shear_force, 0.0}};
         else
-            wall_contacts.load[k] = {res.force_on_i, cross(g.normal, res.force_on_i), {lever, 0.0}};
+            wall_contacts.load[k] = {res.force_on_i, cross(kin.normal, res.force_on_i), {kin.lever_i, 0.0}};
         wall_moment_[k] = cross(point - wall.centre, -res.force_on_i);  // on the wall, about its reference point
-        wall_slide_[k] = norm(increment);
+        wall_slide_[k] = norm(kin.tangential_increment);
     }
 }
 
