@@ -211,9 +211,9 @@ struct Brittle {
     static ContactStiffness time_step_stiffness(const ContactParams& c, const Parameters&, real, real, int) {
         return {c.normal_stiffness, c.shear_stiffness, 0, 0};
     }
-    /// The energy of slot k's springs (spring_energy).
+    /// The energy of slot k's springs (spring_energy); r_i, r_j: its particles' radii.
     template <int D, typename List>
-    static real energy(const ContactParams& c, const Parameters&, const List& list, std::size_t k) {
+    static real energy(const ContactParams& c, const Parameters&, const List& list, std::size_t k, real, real) {
         return spring_energy<D>(c, list.normal_force[k], list.shear_displacement[k]);
     }
 };

@@ -10,7 +10,7 @@
 // The members the engine uses, for a model M (see Brittle):
 //   name, Parameters, parameters[], History<D>, carries_moment, walls (whether it may act between a particle and a
 //   wall), contact_params(p) (its linear contact: the interaction table's row), bonds(row, p) (whether bonding
-//   makes bonds of the pair), time_step_stiffness(row, p, r_i, r_j, D), energy<D>(row, p, list, k), and, for every
+//   makes bonds of the pair), time_step_stiffness(row, p, r_i, r_j, D), energy<D>(row, p, list, k, r_i, r_j), and, for every
 //   model but the brittle law (which the pair loop and the SIMD lanes inline),
 //   pair_force<D>(row, p, PairKinematics<D>, r_i, r_j, ModelSlot<D, History<D>>) -> PairOutcome<D>, called once per
 //   step for each of its slots that may carry a force (bonded, or closer than the touching distance).

@@ -22,7 +22,9 @@ real World<D>::elastic_energy() const {
                 continue;
             }
             interactions.with_model(list->pair[k], [&](auto model, const ContactParams& row, const auto& mp) {
-                e += decltype(model)::template energy<D>(row, mp, *list, k);  // the model's stored energy
+                // the model's stored energy (walls take the brittle law only: a particle pair)
+                e += decltype(model)::template energy<D>(row, mp, *list, k, particles.radius[list->i[k]],
+                                                         particles.radius[list->j[k]]);
             });
         }
     return e;

@@ -108,6 +108,9 @@ struct ContactList {
     void for_each_field(F&& f) { visit(f, *this); }
     template <typename F>
     void for_each_field(F&& f) const { visit(f, *this); }
+    /// f(field, owner here, owner in other) for every field this list holds (other must hold them too).
+    template <typename F>
+    void for_each_field_with(const ContactList& other, F&& f) const { visit(f, *this, other); }
     /// The bits of the groups the list holds (for a checkpoint): bit m for model number m, bit 31 the couples.
     std::uint32_t used_groups() const { return used_; }
 

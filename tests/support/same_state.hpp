@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <utility>
 #include <vector>
 
 #include "engine/world.hpp"
@@ -34,15 +35,15 @@ void expect_identical(const World<D>& a, const World<D>& b) {
     EXPECT_TRUE(same_bits(a.particles.orientation, b.particles.orientation));
     EXPECT_TRUE(same_bits(a.particles.force, b.particles.force));
     EXPECT_TRUE(same_bits(a.particles.torque, b.particles.torque));
-    ASSERT_EQ(a.contacts.size(), b.contacts.size());
-    EXPECT_TRUE(same_bits(a.contacts.i, b.contacts.i));
-    EXPECT_TRUE(same_bits(a.contacts.j, b.contacts.j));
-    EXPECT_TRUE(same_bits(a.contacts.state, b.contacts.state));
-    EXPECT_TRUE(same_bits(a.contacts.load, b.contacts.load));
-    EXPECT_TRUE(same_bits(a.contacts.shear_displacement, b.contacts.shear_displacement));
-    ASSERT_EQ(a.wall_contacts.size(), b.wall_contacts.size());
-    EXPECT_TRUE(same_bits(a.wall_contacts.load, b.wall_contacts.load));
-    EXPECT_TRUE(same_bits(a.wall_contacts.shear_displacement, b.wall_contacts.shear_displacement));
+    // Both contact lists, every field each declares (model/contact_list.hpp: the shared fields, the couples and
+    // every model's history in use).
+    for (const auto& [x, y] : {std::pair{&a.contacts, &b.contacts}, std::pair{&a.wall_contacts, &b.wall_contacts}}) {
+        ASSERT_EQ(x->size(), y->size());
+        ASSERT_EQ(x->used_groups(), y->used_groups());
+        x->for_each_field_with(*y, [&](const auto& f, const auto& mine, const auto& theirs) {
+            EXPECT_TRUE(same_bits(mine.*f.array, theirs.*f.array)) << (x == &a.contacts ? "contacts." : "wall_contacts.") << f.name;
+        });
+    }
     ASSERT_EQ(a.walls.size(), b.walls.size());
     for (std::size_t k = 0; k < a.walls.size(); ++k) {
         EXPECT_TRUE(same_value_bits(a.walls[k].force, b.walls[k].force));
