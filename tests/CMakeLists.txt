@@ -21,6 +21,7 @@ add_executable(rockdem_tests
   engine/test_confining_pressure.cpp  # the confining pressure on the exposed surface
   contact/test_bond_breakage.cpp      # P8, P9
   contact/test_contact_law.cpp
+  contact/test_parallel_bond.cpp     # the parallel bond (PC2004), kernel by kernel: exact answers
   neighbour/test_cell_grid.cpp        # P16
   neighbour/test_space_filling_curve.cpp
   geometry/test_wall.cpp
