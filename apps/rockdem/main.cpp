@@ -139,7 +139,7 @@ int main(int argc, char** argv) {
     }
 
     // rockdem calibrate: find the micro-parameters from macro targets by simulated lab tests (scenario/calibration.hpp).
-    auto* calibrate = app.add_subcommand("calibrate", "Find the rock's micro-parameters (k_n, k_t/k_n, R_n, R_t/R_n) that give target E, sigma_c, sigma_t (and nu) in simulated lab tests");
+    auto* calibrate = app.add_subcommand("calibrate", "Find the rock's micro-parameters (k_n, k_t/k_n, R_n, R_t/R_n; for the parallel bond also kb_n, kb_s, sigma_c and c) that give target E, sigma_c, sigma_t (and nu) in simulated lab tests");
     std::string cal_scenario, cal_out = "runs/calibration", cal_tensile = "direct";
     double cal_e = 0, cal_sc = 0, cal_st = 0, cal_nu = -2, cal_tol = 0.05;
     int cal_dim = 0, cal_iter = 10, cal_threads = 1;
@@ -258,9 +258,7 @@ int main(int argc, char** argv) {
             const auto r = rockdem::calibrate(targets, copt);
             const auto& p = r.parameters;
             std::cout << fmt::format("calibration {}: {}\n", rockdem::status_name(r.status), r.message);
-            std::cout << fmt::format("  k_n = {:.5g}, k_t = {:.5g} (k_t/k_n = {:.4g}), R_n = {:.5g}, R_t = {:.5g} (R_t/R_n = {:.4g}), mu = {:.4g}\n",
-                                     p.normal_stiffness, p.shear_stiffness(), p.stiffness_ratio, p.tensile_strength, p.shear_strength(),
-                                     p.strength_ratio, p.friction);
+            std::cout << fmt::format("  {}\n", rockdem::micro_parameters_line(p, r.dimension));
             std::cout << fmt::format("  over {} seeds (mean +- standard error): E = {:.4g} +- {:.2g} GPa, nu = {:.3f} +- {:.3f}, sigma_c = {:.4g} +- {:.2g} MPa, sigma_t = {:.4g} +- {:.2g} MPa\n",
                                      r.per_seed.size(), r.mean.youngs_modulus / 1e9, r.standard_error.youngs_modulus / 1e9, r.mean.poisson_ratio,
                                      r.standard_error.poisson_ratio, r.mean.compressive_strength / 1e6, r.standard_error.compressive_strength / 1e6,

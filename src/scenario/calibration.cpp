@@ -162,14 +162,32 @@ Problem make_problem(const CalibrationOptions& opt) {
     if (!found) throw InputError(input, "interactions", "no [[interactions]] entry for the pair [\"" + pb.rock + "\", \"" + pb.rock + "\"]");
     const toml::table& it = *(*inter)[pb.interaction].as_table();
     MicroParameters& p = pb.start;
+    const std::string model = it["model"].value_or(std::string("brittle"));
+    if (model != "brittle" && model != "parallel_bond")
+        throw InputError(input, "interactions.model", fmt::format("'{}': calibrate knows \"brittle\" and \"parallel_bond\"", model));
+    p.parallel_bond = model == "parallel_bond";
     p.normal_stiffness = number_or(it, "normal_stiffness", 0);
     if (!(p.normal_stiffness > 0)) throw InputError(input, "interactions.normal_stiffness", "the rock-rock normal stiffness must be > 0");
     p.stiffness_ratio = number_or(it, "shear_stiffness", p.normal_stiffness) / p.normal_stiffness;
-    p.tensile_strength = number_or(it, "bond_tensile_strength", 0);
-    const real rt = number_or(it, "bond_shear_strength", 0);
-    if (!(p.tensile_strength > 0) || !(rt > 0))
-        throw InputError(input, "interactions.bond_tensile_strength", "the rock-rock pair needs bond strengths R_n > 0 and R_t > 0 to calibrate");
-    p.strength_ratio = rt / p.tensile_strength;
+    if (p.parallel_bond) {
+        const real kb_n = number_or(it, "bond_normal_stiffness", 0);
+        if (!(kb_n > 0))
+            throw InputError(input, "interactions.bond_normal_stiffness", "the rock-rock parallel bond needs kb_n > 0 [Pa/m] to calibrate");
+        p.bond_stiffness_ratio = kb_n / p.normal_stiffness;
+        p.bond_shear_factor = number_or(it, "bond_shear_stiffness", kb_n) / kb_n / p.stiffness_ratio;
+        p.tensile_strength = number_or(it, "bond_tensile_strength", 0);
+        const real c = number_or(it, "bond_cohesion", 0);
+        if (!(p.tensile_strength > 0) || !(c > 0))
+            throw InputError(input, "interactions.bond_tensile_strength",
+                             "the rock-rock parallel bond needs sigma_c > 0 and bond_cohesion c > 0 [Pa] to calibrate");
+        p.strength_ratio = c / p.tensile_strength;
+    } else {
+        p.tensile_strength = number_or(it, "bond_tensile_strength", 0);
+        const real rt = number_or(it, "bond_shear_strength", 0);
+        if (!(p.tensile_strength > 0) || !(rt > 0))
+            throw InputError(input, "interactions.bond_tensile_strength", "the rock-rock pair needs bond strengths R_n > 0 and R_t > 0 to calibrate");
+        p.strength_ratio = rt / p.tensile_strength;
+    }
     p.friction = number_or(it, "friction_coefficient", 0);
     if (!(p.stiffness_ratio >= kStiffnessRatioMin && p.stiffness_ratio <= kStiffnessRatioMax))
         throw InputError(input, "interactions.shear_stiffness", fmt::format("k_t/k_n = {:g} is outside [{:g}, {:g}]", p.stiffness_ratio, kStiffnessRatioMin, kStiffnessRatioMax));
@@ -229,7 +247,13 @@ std::string trial_text(const Problem& pb, const MicroParameters& p, const std::s
     rr.insert_or_assign("normal_stiffness", p.normal_stiffness);
     rr.insert_or_assign("shear_stiffness", p.shear_stiffness());
     rr.insert_or_assign("bond_tensile_strength", p.tensile_strength);
-    rr.insert_or_assign("bond_shear_strength", p.shear_strength());
+    if (p.parallel_bond) {
+        rr.insert_or_assign("bond_normal_stiffness", p.bond_normal_stiffness());
+        rr.insert_or_assign("bond_shear_stiffness", p.bond_shear_stiffness());
+        rr.insert_or_assign("bond_cohesion", p.shear_strength());
+    } else {
+        rr.insert_or_assign("bond_shear_strength", p.shear_strength());
+    }
     rr.insert_or_assign("friction_coefficient", p.friction);
     t.insert("interactions", inter);
     std::stringstream ss;
@@ -334,6 +358,19 @@ Evaluation evaluate_seeds(const Problem& pb, const MicroParameters& p, long firs
 }
 
 nlohmann::json params_json(const MicroParameters& p, int dimension) {
+    if (p.parallel_bond)
+        return {{"model", "parallel_bond"},
+                {"normal_stiffness", p.normal_stiffness},
+                {"shear_stiffness", p.shear_stiffness()},
+                {"stiffness_ratio", p.stiffness_ratio},
+                {"bond_normal_stiffness", p.bond_normal_stiffness()},
+                {"bond_shear_stiffness", p.bond_shear_stiffness()},
+                {"bond_tensile_strength", p.tensile_strength},
+                {"bond_cohesion", p.shear_strength()},
+                {"strength_ratio", p.strength_ratio},
+                {"friction_coefficient", p.friction},
+                {"units", dimension == 2 ? "k in Pa (N/m per m), kb in Pa/m, sigma_c and c in Pa"
+                                         : "k in N/m, kb in Pa/m, sigma_c and c in Pa"}};
     return {{"normal_stiffness", p.normal_stiffness},
             {"shear_stiffness", p.shear_stiffness()},
             {"stiffness_ratio", p.stiffness_ratio},
@@ -409,6 +446,19 @@ std::string default_calibration_scenario(int dimension) {
 }
 
 MicroParameters starting_parameters(const CalibrationOptions& options) { return make_problem(options).start; }
+
+std::string micro_parameters_line(const MicroParameters& p, int dimension) {
+    const char* ku = dimension == 2 ? "Pa" : "N/m";
+    if (p.parallel_bond)
+        return fmt::format("parallel bond: k_n = {:.5g} {}, k_t = {:.5g} {} (k_t/k_n = {:.4g}), kb_n = {:.5g} Pa/m, kb_s = {:.5g} Pa/m, "
+                           "sigma_c = {:.5g} Pa, c = {:.5g} Pa (c/sigma_c = {:.4g}), mu = {:.4g}",
+                           p.normal_stiffness, ku, p.shear_stiffness(), ku, p.stiffness_ratio, p.bond_normal_stiffness(),
+                           p.bond_shear_stiffness(), p.tensile_strength, p.shear_strength(), p.strength_ratio, p.friction);
+    const char* ru = dimension == 2 ? "N/m" : "N";
+    return fmt::format("k_n = {:.5g} {}, k_t = {:.5g} {} (k_t/k_n = {:.4g}), R_n = {:.5g} {}, R_t = {:.5g} {} (R_t/R_n = {:.4g}), mu = {:.4g}",
+                       p.normal_stiffness, ku, p.shear_stiffness(), ku, p.stiffness_ratio, p.tensile_strength, ru, p.shear_strength(), ru,
+                       p.strength_ratio, p.friction);
+}
 
 MacroProperties simulate_macro_properties(const CalibrationOptions& options, const MicroParameters& parameters, long seed) {
     const Problem pb = make_problem(options);
@@ -503,11 +553,25 @@ std::string calibrated_rock_toml(const CalibrationOptions& options, const Calibr
     const MicroParameters& p = r.parameters;
     s += "[[interactions]]\n";
     s += fmt::format("materials = [\"{}\", \"{}\"]\n", pb.rock, pb.rock);
+    if (p.parallel_bond) s += "model = \"parallel_bond\"           # contact/parallel_bond.hpp (Potyondy & Cundall 2004)\n";
     s += fmt::format("normal_stiffness = {:.6g}       # k_n [{}]\n", p.normal_stiffness, ku);
     s += fmt::format("shear_stiffness = {:.6g}        # k_t [{}], k_t/k_n = {:.4g}\n", p.shear_stiffness(), ku, p.stiffness_ratio);
     s += fmt::format("friction_coefficient = {:.6g}\n", p.friction);
-    s += fmt::format("bond_tensile_strength = {:.6g}  # R_n [{}]\n", p.tensile_strength, ru);
-    s += fmt::format("bond_shear_strength = {:.6g}    # R_t [{}], R_t/R_n = {:.4g}\n", p.shear_strength(), ru, p.strength_ratio);
+    if (p.parallel_bond) {
+        s += fmt::format("bond_normal_stiffness = {:.6g}  # kb_n [Pa/m]\n", p.bond_normal_stiffness());
+        s += fmt::format("bond_shear_stiffness = {:.6g}   # kb_s [Pa/m], kb_s/kb_n = {:.4g}\n", p.bond_shear_stiffness(),
+                         p.bond_shear_stiffness() / p.bond_normal_stiffness());
+        s += fmt::format("bond_tensile_strength = {:.6g}  # sigma_c [Pa]\n", p.tensile_strength);
+        s += fmt::format("bond_cohesion = {:.6g}          # c [Pa], c/sigma_c = {:.4g}\n", p.shear_strength(), p.strength_ratio);
+        // The parallel bond's parameters that the calibration keeps, as the starting scenario gives them.
+        const toml::table& start = *(*pb.root["interactions"].as_array())[pb.interaction].as_table();
+        for (const char* key : {"radius_multiplier", "moment_contribution", "bond_friction_angle"})
+            if (const toml::node* n = start.get(key); n && n->value<double>())
+                s += fmt::format("{} = {:.6g}\n", key, *n->value<double>());
+    } else {
+        s += fmt::format("bond_tensile_strength = {:.6g}  # R_n [{}]\n", p.tensile_strength, ru);
+        s += fmt::format("bond_shear_strength = {:.6g}    # R_t [{}], R_t/R_n = {:.4g}\n", p.shear_strength(), ru, p.strength_ratio);
+    }
     // Other interactions of the rock with itself only; the rest belongs to the scenario.
     return s;
 }
@@ -529,6 +593,7 @@ CalibrationResult calibrate(const CalibrationTargets& T, const CalibrationOption
     };
 
     CalibrationResult res;
+    res.dimension = D;
     const bool with_nu = T.poisson_ratio.has_value();
     const real tol = options.tolerance;
     const real nu_tol = with_nu ? std::max(tol * std::abs(*T.poisson_ratio), 0.01) : 0.0;
@@ -559,7 +624,11 @@ CalibrationResult calibrate(const CalibrationTargets& T, const CalibrationOption
 
     real rbar = 0;
     auto stiffness_scale = [&] { return D == 2 ? 1.0 : rbar; };           // E r^(D-2)
-    auto strength_scale = [&] { return D == 2 ? rbar : rbar * rbar; };    // sigma r^(D-1)
+    // sigma r^(D-1) / R_n; the parallel bond's sigma_c is a stress: sigma / sigma_c.
+    auto strength_scale = [&] { return pb.start.parallel_bond ? 1.0 : D == 2 ? rbar : rbar * rbar; };
+    const char* strength_name = pb.start.parallel_bond ? "sigma_c_bond" : "R_n";
+    const std::string ratio_name = pb.start.parallel_bond ? "c/sigma_c_bond" : "R_t/R_n";
+    const std::string strength_group = pb.start.parallel_bond ? std::string("/sigma_c_bond") : D == 2 ? std::string(" r/R_n") : std::string(" r^2/R_n");
     struct Run {
         MicroParameters p;
         long seed;
@@ -579,10 +648,10 @@ CalibrationResult calibrate(const CalibrationTargets& T, const CalibrationOption
         t.detail["parameters"] = params_json(p, D);
         t.detail["groups"] = {
             {D == 2 ? "E/k_n" : "E r/k_n", e.m.youngs_modulus * stiffness_scale() / p.normal_stiffness},
-            {D == 2 ? "sigma_c r/R_n" : "sigma_c r^2/R_n", e.m.compressive_strength * strength_scale() / p.tensile_strength},
-            {D == 2 ? "sigma_t r/R_n" : "sigma_t r^2/R_n", e.m.tensile_strength * strength_scale() / p.tensile_strength},
+            {"sigma_c" + strength_group, e.m.compressive_strength * strength_scale() / p.tensile_strength},
+            {"sigma_t" + strength_group, e.m.tensile_strength * strength_scale() / p.tensile_strength},
             {"sigma_c/sigma_t", e.m.compressive_strength / e.m.tensile_strength},
-            {"R_t/R_n", p.strength_ratio},
+            {ratio_name, p.strength_ratio},
             {"k_t/k_n", p.stiffness_ratio},
             {"mean_radius", rbar}};
         t.detail["errors"] = errors(e.m);
@@ -598,11 +667,11 @@ CalibrationResult calibrate(const CalibrationTargets& T, const CalibrationOption
         for (std::size_t k = 0; k < e.seeds.size(); ++k) runs.push_back({p, e.seeds[k], e.per_seed[k]});
         res.trials.push_back(t);
         res.simulated_tests += int(e.tests.size());
-        say(fmt::format("{:>3} {:<12} seed {}{}: k_n {:.4g}, k_t/k_n {:.3g}, R_n {:.4g}, R_t/R_n {:.3g} -> E {:.4g} GPa, nu {:.3f}, "
+        say(fmt::format("{:>3} {:<12} seed {}{}: k_n {:.4g}, k_t/k_n {:.3g}, {} {:.4g}, {} {:.3g} -> E {:.4g} GPa, nu {:.3f}, "
                         "sigma_c {:.4g} MPa, sigma_t {:.4g} MPa, ratio {:.3g} ({:.1f} s)",
                         t.index, purpose + (iteration >= 0 ? fmt::format(" {}", iteration) : std::string()), seed,
                         e.seeds.size() > 1 ? fmt::format("-{} (mean)", e.seeds.back()) : std::string(), p.normal_stiffness,
-                        p.stiffness_ratio, p.tensile_strength, p.strength_ratio, e.m.youngs_modulus / 1e9, e.m.poisson_ratio,
+                        p.stiffness_ratio, strength_name, p.tensile_strength, ratio_name, p.strength_ratio, e.m.youngs_modulus / 1e9, e.m.poisson_ratio,
                         e.m.compressive_strength / 1e6, e.m.tensile_strength / 1e6, e.m.compressive_strength / e.m.tensile_strength,
                         e.seconds));
     };
@@ -769,15 +838,22 @@ CalibrationResult calibrate(const CalibrationTargets& T, const CalibrationOption
             if (ratio_stuck) {
                 const bool above = dq > 0;
                 why = fmt::format(
-                    "cannot reach sigma_c/sigma_t = {:.3g}: {} R_t/R_n no longer changes it (it gave {:.3g} to {:.3g} for R_t/R_n "
-                    "from {:.3g} to {:.3g}; {} at R_t/R_n = {:.3g}). ",
-                    std::exp(q_star), above ? "raising" : "lowering", std::exp(q_lo), std::exp(q_hi), std::exp(u_min), std::exp(u_max),
+                    "cannot reach sigma_c/sigma_t = {:.3g}: {} {} no longer changes it (it gave {:.3g} to {:.3g} for {} "
+                    "from {:.3g} to {:.3g}; {} at {} = {:.3g}). ",
+                    std::exp(q_star), above ? "raising" : "lowering", ratio_name, std::exp(q_lo), std::exp(q_hi), ratio_name,
+                    std::exp(u_min), std::exp(u_max),
                     above ? fmt::format("the largest is {:.3g}", std::exp(q_hi)) : fmt::format("the smallest is {:.3g}", std::exp(q_lo)),
-                    std::exp(above ? u_at_hi : u_at_lo));
-                why += above ? "Once no bond fails in shear the failure is tension-controlled and the ratio saturates: plain bonded "
-                               "discs and spheres give sigma_c/sigma_t of only about 3-5 (Potyondy & Cundall 2004); a higher ratio "
-                               "needs another contact model (clumps, flat joints, rolling resistance) or a denser, better-bonded packing. "
-                             : "Below this the bonds fail in shear in both tests alike. ";
+                    ratio_name, std::exp(above ? u_at_hi : u_at_lo));
+                if (!above)
+                    why += "Below this the bonds fail in shear in both tests alike. ";
+                else if (pb.start.parallel_bond)
+                    why += "Once no bond fails in shear the failure is tension-controlled and the ratio saturates: the parallel bond "
+                           "alone gave Potyondy & Cundall (2004) about 4; a higher ratio needs more (an interaction range that bonds "
+                           "near neighbours, flat joints, clumps), or another radius multiplier or moment contribution. ";
+                else
+                    why += "Once no bond fails in shear the failure is tension-controlled and the ratio saturates: plain bonded "
+                           "discs and spheres give sigma_c/sigma_t of only about 3-5 (Potyondy & Cundall 2004); a higher ratio "
+                           "needs another contact model (the parallel bond, clumps, flat joints) or a denser, better-bonded packing. ";
             }
             if (nu_stuck) {
                 real w_lo = pts.front().w, w_hi = w_lo;

@@ -27,6 +27,15 @@
 // The iterations are capped; the calibrated parameters are then run on `seeds` specimens (seed, seed+1,
 // ...), by default as many as it takes for the standard error of every target's mean to fall below the
 // tolerance, and the macro properties are reported as mean, spread and standard error.
+//
+// The parallel bond (contact/parallel_bond.hpp; the starting scenario's rock-rock pair has model =
+// "parallel_bond") is calibrated the same way, its response being homogeneous in the same sense: scaling all
+// four stiffnesses (k_n, k_t of the linear springs, kb_n, kb_s of the patch) together scales E, and scaling
+// sigma_c and c together scales the strengths. So the iteration's "k_n" moves the four stiffnesses at their
+// starting proportions (kb_n / k_n kept: E sets kb_n), its "R_n" is the bond's sigma_c and its "R_t/R_n" is
+// c / sigma_c (set by sigma_c/sigma_t, as R_t/R_n is for the paper's bond); with a target nu, k_t/k_n and
+// kb_s/kb_n move together. The radius multiplier, the moment contribution and the bond friction angle keep
+// their starting values, and the strength group is sigma / sigma_c (both stresses) in 2D and 3D.
 #pragma once
 
 #include <functional>
@@ -50,16 +59,26 @@ struct CalibrationTargets {
 /// Which test gives sigma_t: direct tension (as the paper's check, default) or Brazilian (2D only).
 enum class TensileTestKind { Direct, Brazilian };
 
-/// The rock-rock interaction being calibrated. 2D: k in Pa (N/m per m), R in N/m; 3D: k in N/m, R in N.
+/// The rock-rock interaction being calibrated: the paper's bond, or the parallel bond (`parallel_bond`). 2D: k in
+/// Pa (N/m per m), R in N/m; 3D: k in N/m, R in N. The parallel bond's sigma_c and c are stresses [Pa], its kb_n
+/// and kb_s stiffnesses per unit area [Pa/m].
 struct MicroParameters {
-    real normal_stiffness = 0;  ///< k_n
-    real stiffness_ratio = 1;   ///< k_t / k_n
-    real tensile_strength = 0;  ///< R_n
-    real strength_ratio = 10;   ///< R_t / R_n
-    real friction = 0;          ///< mu (kept at its starting value)
+    bool parallel_bond = false;  ///< the starting scenario's rock-rock pair has model = "parallel_bond"
+    real normal_stiffness = 0;   ///< k_n (the parallel bond: of its linear contact springs)
+    real stiffness_ratio = 1;    ///< k_t / k_n (the parallel bond: kb_s / kb_n moves with it, bond_shear_factor)
+    real tensile_strength = 0;   ///< R_n (the parallel bond: sigma_c [Pa])
+    real strength_ratio = 10;    ///< R_t / R_n (the parallel bond: c / sigma_c)
+    real friction = 0;           ///< mu (kept at its starting value)
+    real bond_stiffness_ratio = 0;  ///< the parallel bond: kb_n / k_n [1/m] (3D: 1/m^2), kept at its starting value
+    real bond_shear_factor = 1;     ///< the parallel bond: (kb_s / kb_n) / (k_t / k_n), kept at its starting value
     real shear_stiffness() const { return stiffness_ratio * normal_stiffness; }
-    real shear_strength() const { return strength_ratio * tensile_strength; }
+    real shear_strength() const { return strength_ratio * tensile_strength; }  ///< R_t (the parallel bond: c)
+    real bond_normal_stiffness() const { return bond_stiffness_ratio * normal_stiffness; }  ///< kb_n [Pa/m]
+    real bond_shear_stiffness() const { return bond_shear_factor * stiffness_ratio * bond_normal_stiffness(); }  ///< kb_s
 };
+
+/// The parameters in one line, with their names and units ("k_n = ..., R_n = ..." or the parallel bond's).
+std::string micro_parameters_line(const MicroParameters& p, int dimension);
 
 /// What one compression and one tension (or Brazilian) test give.
 struct MacroProperties {
@@ -112,6 +131,7 @@ struct CalibrationTrial {
 
 struct CalibrationResult {
     CalibrationStatus status = CalibrationStatus::NotConverged;
+    int dimension = 2;                 ///< of the starting scenario
     std::string message;               ///< what happened, and why when it could not reach the targets
     MicroParameters parameters;        ///< calibrated (or the best compromise)
     MacroProperties on_calibration_specimen;

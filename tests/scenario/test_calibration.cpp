@@ -203,6 +203,65 @@ TEST(Calibration, ContradictoryInputIsAnError) {
     EXPECT_THROW(calibrate(t, o), InputError);
 }
 
+/// kStart with the rock-rock pair a parallel bond (linear springs k_n = 1e10 Pa and k_t = 0.5 k_n, kb_n = 5e12 Pa/m,
+/// kb_s = 0.4 kb_n, sigma_c = 50 MPa, c = 100 MPa), `extra` added to the pair.
+std::string parallel_bond_start(const std::string& extra = "") {
+    std::string s = kStart;
+    const std::string brittle = "normal_stiffness = 1e10\nshear_stiffness = 1e10\nfriction_coefficient = 0.839\n"
+                                "bond_tensile_strength = 2e5\nbond_shear_strength = 8e5\n";
+    const std::size_t at = s.find(brittle);
+    if (at == std::string::npos) return "";
+    return s.replace(at, brittle.size(),
+                     "model = \"parallel_bond\"\nnormal_stiffness = 1e10\nshear_stiffness = 5e9\nfriction_coefficient = 0.5\n"
+                     "radius_multiplier = 0.8\nmoment_contribution = 0.5\nbond_friction_angle = 20\n"
+                     "bond_normal_stiffness = 5e12\nbond_shear_stiffness = 2e12\nbond_tensile_strength = 5e7\nbond_cohesion = 1e8\n" +
+                         extra);
+}
+
+TEST(Calibration, ParallelBondStartingParametersMoveAtTheirProportions) {
+    // The iteration's k_n moves the four stiffnesses at their starting proportions (kb_n / k_n and
+    // (kb_s / kb_n) / (k_t / k_n) kept), R_n is the bond's sigma_c and R_t/R_n its c / sigma_c.
+    CalibrationOptions o = small_options("pbond_start");
+    o.scenario_text = parallel_bond_start();
+    ASSERT_FALSE(o.scenario_text.empty());
+    const MicroParameters p = starting_parameters(o);
+    EXPECT_TRUE(p.parallel_bond);
+    EXPECT_DOUBLE_EQ(p.normal_stiffness, 1e10);
+    EXPECT_DOUBLE_EQ(p.stiffness_ratio, 0.5);
+    EXPECT_DOUBLE_EQ(p.bond_normal_stiffness(), 5e12);
+    EXPECT_NEAR(p.bond_shear_stiffness(), 2e12, 1e-3);
+    EXPECT_DOUBLE_EQ(p.tensile_strength, 5e7);
+    EXPECT_DOUBLE_EQ(p.strength_ratio, 2.0);
+    MicroParameters q = p;
+    q.normal_stiffness = 3e10, q.stiffness_ratio = 0.25;  // x3, and k_t/k_n halved
+    EXPECT_NEAR(q.bond_normal_stiffness(), 1.5e13, 1e-2);
+    EXPECT_NEAR(q.bond_shear_stiffness(), 0.3e13, 1e-2);  // kb_s/kb_n halved with k_t/k_n: 0.2
+    EXPECT_NE(micro_parameters_line(q, 2).find("kb_n = 1.5e+13 Pa/m"), std::string::npos) << micro_parameters_line(q, 2);
+    EXPECT_NE(micro_parameters_line(q, 2).find("c/sigma_c = 2"), std::string::npos) << micro_parameters_line(q, 2);
+}
+
+TEST(Calibration, ParallelBondWithoutItsStrengthsIsAnError) {
+    CalibrationOptions o = small_options("pbond_bad");
+    std::string text = parallel_bond_start();
+    text.replace(text.find("bond_cohesion = 1e8"), 19, "bond_cohesion = 0.0");
+    o.scenario_text = text;
+    try {
+        starting_parameters(o);
+        FAIL() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("bond_cohesion c > 0"), std::string::npos) << e.what();
+    }
+    text = parallel_bond_start();
+    text.replace(text.find("\"parallel_bond\""), 15, "\"flat_joint\"");
+    o.scenario_text = text;
+    try {
+        starting_parameters(o);
+        FAIL() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("interactions.model"), std::string::npos) << e.what();
+    }
+}
+
 TEST(Calibration, DeeplyNestedStartingScenarioIsRefusedBeforeParsing) {
     // A table header 60,000 levels deep overflowed the stack in the TOML parser.
     CalibrationOptions o = small_options("deep");
