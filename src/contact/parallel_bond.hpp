@@ -50,12 +50,9 @@ struct ParallelBondParams {
     real bond_shear_stiffness = 0.0;    ///< kb_s, shear stiffness per unit area [Pa/m]
     real bond_tensile_strength = 0.0;   ///< sigma_c, tensile strength of the patch [Pa]
     real bond_cohesion = 0.0;           ///< c, shear strength at zero normal stress [Pa]
-    real bond_friction_tangent = 0.0;   ///< tan(phi), phi in [0, 90) deg: bond_friction_tangent_of
+    real bond_friction_angle = 0.0;     ///< phi [rad] (the file gives degrees, in [0, 90))
     real moment_contribution = 1.0;     ///< beta in [0, 1]: the share of the moments in the rim stresses
 };
-
-/// tan(phi) of a friction angle given in degrees (the file's bond_friction_angle_deg).
-inline real bond_friction_tangent_of(real degrees) { return std::tan(degrees * (std::numbers::pi / 180.0)); }
 
 /// The patch's section: its radius, area, moment of inertia about a diameter and polar moment.
 /// 2D per metre of thickness (A in m^2/m, I in m^4/m; no twist, J = 0).
@@ -127,6 +124,14 @@ inline BondStress bond_stress(const ParallelBondParams& p, const BondSection& s,
     return t;
 }
 
+/// Whether tau > c - sigma_n tan(phi) (sigma_n tension positive), PC2004's shear strength. tan(phi) only where
+/// the answer depends on it: a bond in compression (sigma_n <= 0) with tau <= c holds, and one in tension with
+/// tau > c breaks, whatever phi is (a tangent costs as much as the rest of the bond's stresses).
+inline bool exceeds_shear_strength(const BondStress& s, real cohesion, real friction_angle) {
+    if ((s.normal <= 0) == (s.shear <= cohesion)) return s.shear > cohesion;
+    return s.shear > cohesion - s.normal * std::tan(friction_angle);
+}
+
 /// What the parallel bond returns for one pair.
 template <int D>
 struct ParallelBondResponse {
@@ -190,7 +195,7 @@ inline ParallelBondUpdate<D> parallel_bond_contact(const ParallelBondParams& p, 
     }
     const BondStress stress = bond_stress<D>(p, sec, bond);
     const bool tensile_break = stress.tensile > strength_factor * p.bond_tensile_strength;
-    const bool shear_break = stress.shear > strength_factor * p.bond_cohesion - stress.normal * p.bond_friction_tangent;
+    const bool shear_break = exceeds_shear_strength(stress, strength_factor * p.bond_cohesion, p.bond_friction_angle);
     c.response.stress = stress;
 
     if (tensile_break || shear_break) {

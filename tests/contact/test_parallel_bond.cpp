@@ -35,7 +35,7 @@ ParallelBondParams params(real beta = 1.0, real lambda = 1.0) {
     p.bond_shear_stiffness = kBondKs;
     p.bond_tensile_strength = kSigmaC;
     p.bond_cohesion = kCohesion;
-    p.bond_friction_tangent = bond_friction_tangent_of(kPhiDeg);
+    p.bond_friction_angle = kPhiDeg * std::numbers::pi / 180;
     p.moment_contribution = beta;
     return p;
 }
@@ -236,6 +236,16 @@ TYPED_TEST(ParallelBond, ShearEnvelopeAtTwoCompressiveStressesAndOneTensile) {
                 EXPECT_NEAR(c.response.contact.shear_force_at_break, f * strength * s.area, 1e-12 * strength * s.area);
             }
         }
+    }
+    // Whatever phi is, a bond in tension breaks once tau exceeds c, and one in compression holds while tau <= c.
+    for (const real sigma_n : {5e6, -5e6}) {
+        Tangential<D> du{};
+        if constexpr (D == 2)
+            du = (sigma_n > 0 ? kAbove : 1.0) * kCohesion / kBondKs;
+        else
+            du = ((sigma_n > 0 ? kAbove : 1.0) * kCohesion / kBondKs) * in_plane_3d();
+        EXPECT_EQ(one_step<D>(p, kinematics<D>(kD0 + sigma_n / kBondKn, du)).response.contact.broke,
+                  sigma_n > 0 ? BreakMode::Shear : BreakMode::None);
     }
     // At a tensile normal stress beyond c / tan(phi) the shear strength is gone: the bond breaks in shear with
     // no shear force at all (in tension too, since 80 MPa > sigma_c).

@@ -35,7 +35,7 @@ ParallelBondParams bond_params(real contact_kn = 1e9) {
     p.bond_shear_stiffness = kBondKs;
     p.bond_tensile_strength = 1e12;  // unbreakable unless a test says otherwise
     p.bond_cohesion = 1e12;
-    p.bond_friction_tangent = bond_friction_tangent_of(30);
+    p.bond_friction_angle = 30 * std::numbers::pi / 180;
     p.moment_contribution = 1.0;
     return p;
 }
