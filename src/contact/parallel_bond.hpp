@@ -54,27 +54,36 @@ struct ParallelBondParams {
     real moment_contribution = 1.0;     ///< beta in [0, 1]: the share of the moments in the rim stresses
 };
 
-/// The patch's section: its radius, area, moment of inertia about a diameter and polar moment.
-/// 2D per metre of thickness (A in m^2/m, I in m^4/m; no twist, J = 0).
+/// The patch's section: its radius, area, moment of inertia about a diameter and polar moment, and the factors
+/// of its rim stresses. 2D per metre of thickness (A in m^2/m, I in m^4/m; no twist, J = 0).
 struct BondSection {
-    real radius = 0;   ///< Rb [m]
-    real area = 0;     ///< A [m^2] (2D: m^2/m)
-    real inertia = 0;  ///< I [m^4] (2D: m^4/m)
-    real polar = 0;    ///< J [m^4] (3D only)
+    real radius = 0;          ///< Rb [m]
+    real area = 0;            ///< A [m^2] (2D: m^2/m)
+    real inertia = 0;         ///< I [m^4] (2D: m^4/m)
+    real polar = 0;           ///< J [m^4] (3D only)
+    real per_area = 0;        ///< 1 / A
+    real bending_factor = 0;  ///< Rb / I: the rim stress of a unit bending moment
+    real twist_factor = 0;    ///< Rb / J (3D only)
 };
 
 template <int D>
 inline BondSection bond_section(real radius_multiplier, real r_i, real r_j) {
     BondSection s;
     s.radius = radius_multiplier * std::min(r_i, r_j);
-    const real r2 = s.radius * s.radius;
+    const real r2 = s.radius * s.radius, inv = 1.0 / s.radius;  // one division for the three factors
     if constexpr (D == 2) {
-        s.area = 2.0 * s.radius;             // a strip 2 Rb wide, 1 m deep
+        s.area = 2.0 * s.radius;                  // a strip 2 Rb wide, 1 m deep
         s.inertia = (2.0 / 3.0) * r2 * s.radius;  // (1 m) (2 Rb)^3 / 12
+        s.per_area = 0.5 * inv;
+        s.bending_factor = 1.5 * inv * inv;
     } else {
+        constexpr real inv_pi = 1.0 / std::numbers::pi;
         s.area = std::numbers::pi * r2;
         s.inertia = 0.25 * std::numbers::pi * r2 * r2;
         s.polar = 0.5 * std::numbers::pi * r2 * r2;
+        s.per_area = inv_pi * inv * inv;
+        s.bending_factor = 4.0 * s.per_area * inv;
+        s.twist_factor = 2.0 * s.per_area * inv;
     }
     return s;
 }
@@ -117,10 +126,10 @@ struct BondStress {
 template <int D>
 inline BondStress bond_stress(const ParallelBondParams& p, const BondSection& s, const ParallelBondHistory<D>& h) {
     BondStress t;
-    t.normal = h.normal_force / s.area;
-    t.tensile = t.normal + p.moment_contribution * norm(h.bending_moment) * s.radius / s.inertia;
-    t.shear = norm(h.shear_force) / s.area;
-    if constexpr (D == 3) t.shear += p.moment_contribution * std::abs(h.twist_moment) * s.radius / s.polar;
+    t.normal = h.normal_force * s.per_area;
+    t.tensile = t.normal + p.moment_contribution * norm(h.bending_moment) * s.bending_factor;
+    t.shear = norm(h.shear_force) * s.per_area;
+    if constexpr (D == 3) t.shear += p.moment_contribution * std::abs(h.twist_moment) * s.twist_factor;
     return t;
 }
 

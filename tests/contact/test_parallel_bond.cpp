@@ -90,6 +90,12 @@ TEST(ParallelBondSection, AreaAndMomentsOfThePatch) {
     EXPECT_NEAR(s3.area, std::numbers::pi * 0.64e-6, 1e-20);
     EXPECT_NEAR(s3.inertia, std::numbers::pi * 0.4096e-12 / 4, 1e-27);
     EXPECT_NEAR(s3.polar, std::numbers::pi * 0.4096e-12 / 2, 1e-27);
+    // The stress factors 1/A, Rb/I, Rb/J.
+    EXPECT_NEAR(s2.per_area * s2.area, 1.0, 1e-15);
+    EXPECT_NEAR(s2.bending_factor * s2.inertia / s2.radius, 1.0, 1e-15);
+    EXPECT_NEAR(s3.per_area * s3.area, 1.0, 1e-15);
+    EXPECT_NEAR(s3.bending_factor * s3.inertia / s3.radius, 1.0, 1e-15);
+    EXPECT_NEAR(s3.twist_factor * s3.polar / s3.radius, 1.0, 1e-15);
 }
 
 TYPED_TEST(ParallelBond, PureBendingGivesTheMomentOfTheBendingSpring) {
