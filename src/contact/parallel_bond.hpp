@@ -42,9 +42,11 @@ namespace rockdem {
 
 /// The parameters of one parallel-bond interaction (a pair of materials). 2D: per metre of thickness.
 struct ParallelBondParams {
-    /// The linear contact springs in parallel with the bond, and alone once it has broken: k_n, k_t [N/m]
-    /// (2D: Pa) and mu. Their bond strengths R_n, R_t are not used.
-    ContactParams contact{};
+    // The linear contact springs in parallel with the bond, and alone once it has broken (frictional_contact).
+    real normal_stiffness = 0.0;        ///< k_n [N/m] (2D: Pa)
+    real shear_stiffness = 0.0;         ///< k_t [N/m] (2D: Pa)
+    real friction_coefficient = 0.0;    ///< mu
+    // The patch.
     real radius_multiplier = 1.0;       ///< lambda: Rb = lambda min(r_i, r_j), > 0
     real bond_normal_stiffness = 0.0;   ///< kb_n, normal stiffness per unit area of the patch [Pa/m]
     real bond_shear_stiffness = 0.0;    ///< kb_s, shear stiffness per unit area [Pa/m]
@@ -53,6 +55,15 @@ struct ParallelBondParams {
     real bond_friction_angle = 0.0;     ///< phi [rad] (the file gives degrees, in [0, 90))
     real moment_contribution = 1.0;     ///< beta in [0, 1]: the share of the moments in the rim stresses
 };
+
+/// The linear contact springs of a parallel bond, as the unbonded contact takes them.
+inline ContactParams linear_springs(const ParallelBondParams& p) {
+    ContactParams c;
+    c.normal_stiffness = p.normal_stiffness;
+    c.shear_stiffness = p.shear_stiffness;
+    c.friction_coefficient = p.friction_coefficient;
+    return c;
+}
 
 /// The patch's section: its radius, area, moment of inertia about a diameter and polar moment, and the factors
 /// of its rim stresses. 2D per metre of thickness (A in m^2/m, I in m^4/m; no twist, J = 0).
@@ -111,8 +122,8 @@ struct ParallelBondStiffness {
 template <int D>
 inline ParallelBondStiffness parallel_bond_stiffness(const ParallelBondParams& p, real r_i, real r_j) {
     const BondSection s = bond_section<D>(p.radius_multiplier, r_i, r_j);
-    return {p.contact.normal_stiffness + p.bond_normal_stiffness * s.area,
-            p.contact.shear_stiffness + p.bond_shear_stiffness * s.area, p.bond_normal_stiffness * s.inertia,
+    return {p.normal_stiffness + p.bond_normal_stiffness * s.area, p.shear_stiffness + p.bond_shear_stiffness * s.area,
+            p.bond_normal_stiffness * s.inertia,
             p.bond_shear_stiffness * s.polar};
 }
 
@@ -175,6 +186,7 @@ inline ParallelBondUpdate<D> parallel_bond_contact(const ParallelBondParams& p, 
                                                    ParallelBondHistory<D> bond) {
     const Vec<D>& n = kin.normal;
     const ContactGeometry<D> g{n, kin.distance, kin.contact_distance, kin.tangential_increment};
+    const ContactParams springs = linear_springs(p);
     ParallelBondUpdate<D> c;
     // The history of the last step, carried into this step's contact plane.
     Tangential<D> u = rotate_into_contact_plane(shear_displacement, n);
@@ -185,7 +197,7 @@ inline ParallelBondUpdate<D> parallel_bond_contact(const ParallelBondParams& p, 
     if (!fresh) u += kin.tangential_increment;
 
     if (!(s & kBonded)) {
-        const ContactUpdate<D> f = unbonded_contact(p.contact, g, u, s);
+        const ContactUpdate<D> f = unbonded_contact(springs, g, u, s);
         c.response.contact = f.response, c.shear_displacement = f.shear_displacement, c.state = f.state;
         return c;
     }
@@ -208,7 +220,7 @@ inline ParallelBondUpdate<D> parallel_bond_contact(const ParallelBondParams& p, 
     c.response.stress = stress;
 
     if (tensile_break || shear_break) {
-        const ContactUpdate<D> f = unbonded_contact(p.contact, g, u, std::uint8_t(s & ~kBonded));
+        const ContactUpdate<D> f = unbonded_contact(springs, g, u, std::uint8_t(s & ~kBonded));
         c.response.contact = f.response, c.shear_displacement = f.shear_displacement, c.state = f.state;
         c.response.contact.broke =
             tensile_break ? (shear_break ? BreakMode::TensileAndShear : BreakMode::Tensile) : BreakMode::Shear;
@@ -218,7 +230,7 @@ inline ParallelBondUpdate<D> parallel_bond_contact(const ParallelBondParams& p, 
     }
 
     // Intact: the linear springs (compression only, Coulomb-capped shear) and the patch in parallel.
-    const ContactUpdate<D> f = unbonded_contact(p.contact, g, u, s);
+    const ContactUpdate<D> f = unbonded_contact(springs, g, u, s);
     ContactResponse<D>& r = c.response.contact;
     r.normal_force = f.response.normal_force + bond.normal_force;
     r.shear_force = f.response.shear_force + bond.shear_force;
@@ -239,7 +251,7 @@ inline ParallelBondUpdate<D> parallel_bond_contact(const ParallelBondParams& p, 
 template <int D>
 inline real parallel_bond_energy(const ParallelBondParams& p, real r_i, real r_j, real normal_force,
                                  const Tangential<D>& shear_displacement, const ParallelBondHistory<D>& h) {
-    real e = spring_energy<D>(p.contact, normal_force - h.normal_force, shear_displacement);
+    real e = spring_energy<D>(linear_springs(p), normal_force - h.normal_force, shear_displacement);
     const BondSection s = bond_section<D>(p.radius_multiplier, r_i, r_j);
     if (p.bond_normal_stiffness > 0)
         e += 0.5 * (h.normal_force * h.normal_force / s.area + norm2(h.bending_moment) / s.inertia) /

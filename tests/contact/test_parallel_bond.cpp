@@ -27,9 +27,9 @@ constexpr real kBelow = 1 - 1e-9, kAbove = 1 + 1e-9;  // just below and just abo
 
 ParallelBondParams params(real beta = 1.0, real lambda = 1.0) {
     ParallelBondParams p;
-    p.contact.normal_stiffness = 1e9;  // the linear springs (2D: Pa, 3D: N/m; the tests use the same numbers)
-    p.contact.shear_stiffness = 0.5e9;
-    p.contact.friction_coefficient = 0.5;
+    p.normal_stiffness = 1e9;  // the linear springs (2D: Pa, 3D: N/m; the tests use the same numbers)
+    p.shear_stiffness = 0.5e9;
+    p.friction_coefficient = 0.5;
     p.radius_multiplier = lambda;
     p.bond_normal_stiffness = kBondKn;
     p.bond_shear_stiffness = kBondKs;

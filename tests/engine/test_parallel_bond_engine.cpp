@@ -27,9 +27,9 @@ constexpr real kBondKs = 1.0e13;   // kb_s [Pa/m]
 
 ParallelBondParams bond_params(real contact_kn = 1e9) {
     ParallelBondParams p;
-    p.contact.normal_stiffness = contact_kn;
-    p.contact.shear_stiffness = 0.5 * contact_kn;
-    p.contact.friction_coefficient = 0.5;
+    p.normal_stiffness = contact_kn;
+    p.shear_stiffness = 0.5 * contact_kn;
+    p.friction_coefficient = 0.5;
     p.radius_multiplier = 1.0;
     p.bond_normal_stiffness = kBondKn;
     p.bond_shear_stiffness = kBondKs;
