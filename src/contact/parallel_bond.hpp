@@ -144,12 +144,17 @@ inline BondStress bond_stress(const ParallelBondParams& p, const BondSection& s,
     return t;
 }
 
-/// Whether tau > c - sigma_n tan(phi) (sigma_n tension positive), PC2004's shear strength. tan(phi) only where
-/// the answer depends on it: a bond in compression (sigma_n <= 0) with tau <= c holds, and one in tension with
-/// tau > c breaks, whatever phi is (a tangent costs as much as the rest of the bond's stresses).
+/// tan(phi), remembered per thread for the last angle asked for: every pair of a material pair has the same phi,
+/// and a tangent costs as much as the rest of the bond's stresses. A pure function all the same.
+inline real friction_tangent(real friction_angle) {
+    thread_local real angle = 0, tangent = 0;
+    if (friction_angle != angle) angle = friction_angle, tangent = std::tan(friction_angle);
+    return tangent;
+}
+
+/// Whether tau > c - sigma_n tan(phi), sigma_n tension positive: PC2004's shear strength.
 inline bool exceeds_shear_strength(const BondStress& s, real cohesion, real friction_angle) {
-    if ((s.normal <= 0) == (s.shear <= cohesion)) return s.shear > cohesion;
-    return s.shear > cohesion - s.normal * std::tan(friction_angle);
+    return s.shear > cohesion - s.normal * friction_tangent(friction_angle);
 }
 
 /// What the parallel bond returns for one pair.
@@ -188,22 +193,23 @@ inline ParallelBondUpdate<D> parallel_bond_contact(const ParallelBondParams& p, 
     const ContactGeometry<D> g{n, kin.distance, kin.contact_distance, kin.tangential_increment};
     const ContactParams springs = linear_springs(p);
     ParallelBondUpdate<D> c;
-    // The history of the last step, carried into this step's contact plane.
+    // The linear spring of the last step, carried into this step's contact plane, with this step's increment.
     Tangential<D> u = rotate_into_contact_plane(shear_displacement, n);
-    bond.shear_force = rotate_into_contact_plane(bond.shear_force, n);
-    bond.bending_moment = rotate_into_contact_plane(bond.bending_moment, n);
     const bool fresh = state & kFresh;  // installed at the present positions: no increment yet
     std::uint8_t s = std::uint8_t(state & ~kFresh);
     if (!fresh) u += kin.tangential_increment;
 
-    if (!(s & kBonded)) {
+    if (!(s & kBonded)) {  // broken (or never bonded): the frictional contact alone
         const ContactUpdate<D> f = unbonded_contact(springs, g, u, s);
         c.response.contact = f.response, c.shear_displacement = f.shear_displacement, c.state = f.state;
         return c;
     }
 
+    // The bond: its history carried into this step's contact plane, then this step's increments.
     const BondSection sec = bond_section<D>(p.radius_multiplier, r_i, r_j);
     bond.normal_force = p.bond_normal_stiffness * sec.area * (kin.distance - bond_length);
+    bond.shear_force = rotate_into_contact_plane(bond.shear_force, n);
+    bond.bending_moment = rotate_into_contact_plane(bond.bending_moment, n);
     if (!fresh) {
         bond.shear_force += (p.bond_shear_stiffness * sec.area) * kin.tangential_increment;
         if constexpr (D == 2) {
@@ -218,14 +224,10 @@ inline ParallelBondUpdate<D> parallel_bond_contact(const ParallelBondParams& p, 
     const bool tensile_break = stress.tensile > strength_factor * p.bond_tensile_strength;
     const bool shear_break = exceeds_shear_strength(stress, strength_factor * p.bond_cohesion, p.bond_friction_angle);
     c.response.stress = stress;
-
-    if (tensile_break || shear_break) {
-        const ContactUpdate<D> f = unbonded_contact(springs, g, u, std::uint8_t(s & ~kBonded));
+    if (tensile_break || shear_break) {  // the paper's bond's break (Eq. 14), with the bond's trial forces logged
+        const ContactUpdate<D> f =
+            break_bond(springs, g, u, s, tensile_break, shear_break, bond.normal_force, norm2(bond.shear_force));
         c.response.contact = f.response, c.shear_displacement = f.shear_displacement, c.state = f.state;
-        c.response.contact.broke =
-            tensile_break ? (shear_break ? BreakMode::TensileAndShear : BreakMode::Tensile) : BreakMode::Shear;
-        c.response.contact.normal_force_at_break = bond.normal_force;
-        c.response.contact.shear_force_at_break = norm(bond.shear_force);
         return c;  // c.bond stays zero: the bond is gone
     }
 

@@ -243,7 +243,7 @@ TYPED_TEST(ParallelBond, ShearEnvelopeAtTwoCompressiveStressesAndOneTensile) {
             }
         }
     }
-    // Whatever phi is, a bond in tension breaks once tau exceeds c, and one in compression holds while tau <= c.
+    // A bond in tension breaks once tau exceeds c, and one in compression holds while tau <= c.
     for (const real sigma_n : {5e6, -5e6}) {
         Tangential<D> du{};
         if constexpr (D == 2)
@@ -256,6 +256,26 @@ TYPED_TEST(ParallelBond, ShearEnvelopeAtTwoCompressiveStressesAndOneTensile) {
     // At a tensile normal stress beyond c / tan(phi) the shear strength is gone: the bond breaks in shear with
     // no shear force at all (in tension too, since 80 MPa > sigma_c).
     EXPECT_EQ(one_step<D>(p, kinematics<D>(kD0 + 80e6 / kBondKn)).response.contact.broke, BreakMode::TensileAndShear);
+}
+
+TYPED_TEST(ParallelBond, EachPairHasTheShearStrengthOfItsOwnFrictionAngle) {
+    // Pairs of two interactions, phi = 30 and 10 deg, one after the other (the tangent is remembered per angle):
+    // at sigma_n = -20 MPa each holds just below its own c - sigma_n tan(phi) and breaks just above.
+    constexpr int D = TypeParam::value;
+    ParallelBondParams other = params();
+    other.bond_friction_angle = 10 * std::numbers::pi / 180;
+    for (int round = 0; round < 2; ++round)
+        for (const ParallelBondParams& p : {params(), other, params()})
+            for (const real f : {kBelow, kAbove}) {
+                const real strength = kCohesion + 20e6 * std::tan(p.bond_friction_angle);
+                Tangential<D> du{};
+                if constexpr (D == 2)
+                    du = f * strength / kBondKs;
+                else
+                    du = (f * strength / kBondKs) * in_plane_3d();
+                EXPECT_EQ(one_step<D>(p, kinematics<D>(kD0 - 20e6 / kBondKn, du)).response.contact.broke,
+                          f < 1 ? BreakMode::None : BreakMode::Shear);
+            }
 }
 
 TYPED_TEST(ParallelBond, TheLinearSpringsCarryTheOverlapInParallel) {
