@@ -28,14 +28,19 @@
 // the new normal, would turn part of the bending into twist at every step the normal tilts.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
 
-#include "contact/contact_law.hpp"
+#include <tuple>
+#include <vector>
+
+#include "contact/brittle.hpp"
+#include "contact/contact_model.hpp"
 #include "contact/pair_kinematics.hpp"
 #include "core/vec.hpp"
-#include "model/contact_list.hpp"
+#include "model/contact_state.hpp"
 #include "model/material.hpp"
 
 namespace rockdem {
@@ -264,5 +269,82 @@ inline real parallel_bond_energy(const ParallelBondParams& p, real r_i, real r_j
     }
     return e;
 }
+
+/// The parallel bond as a contact model of the registry (contact/contact_model.hpp, contact/contact_models.hpp).
+struct ParallelBond {
+    static constexpr const char* name = "parallel_bond";
+    using Parameters = ParallelBondParams;
+    /// The bond's history per slot, beside the slot's u_t, state and F_n (model/contact_list.hpp): the arrays of
+    /// ParallelBondHistory, with their swap rules (a renumbering trades the pair's ends: the normal and the relative
+    /// motion turn round). Fb_n and the twist are symmetric; the bending moment acts on the other end (negated); the
+    /// shear force is a tangential quantity, as u_t (negated in 3D, its length along t kept in 2D).
+    template <int D>
+    struct History {
+        std::vector<real> bond_normal_force;
+        std::vector<Tangential<D>> bond_shear_force;
+        std::vector<Tangential<D>> bond_bending_moment;
+        std::vector<real> bond_twist_moment;  ///< 3D (empty in 2D)
+        static constexpr auto fields() {
+            auto planar = std::tuple{slot_field("bond_normal_force", &History::bond_normal_force, SwapRule::Keep),
+                                     slot_field("bond_shear_force", &History::bond_shear_force, SwapRule::NegateIn3D),
+                                     slot_field("bond_bending_moment", &History::bond_bending_moment, SwapRule::Negate)};
+            if constexpr (D == 3)
+                return std::tuple_cat(planar, std::tuple{slot_field("bond_twist_moment", &History::bond_twist_moment, SwapRule::Keep)});
+            else
+                return planar;
+        }
+        ParallelBondHistory<D> at(std::size_t k) const {
+            ParallelBondHistory<D> h{bond_normal_force[k], bond_shear_force[k], bond_bending_moment[k], 0};
+            if constexpr (D == 3) h.twist_moment = bond_twist_moment[k];
+            return h;
+        }
+        void set(std::size_t k, const ParallelBondHistory<D>& h) {
+            bond_normal_force[k] = h.normal_force, bond_shear_force[k] = h.shear_force, bond_bending_moment[k] = h.bending_moment;
+            if constexpr (D == 3) bond_twist_moment[k] = h.twist_moment;
+        }
+    };
+    static constexpr bool carries_moment = true;
+    static constexpr bool walls = false;  ///< a parallel bond between a particle and a wall is refused
+    static constexpr const char* kStiffness2D = "Pa (N/m per m of thickness)";
+    /// The keys of [[interactions]] model = "parallel_bond" (docs/scenario_format.md).
+    static constexpr ModelParameter<ParallelBondParams> parameters[] = {
+        {"normal_stiffness", &ParallelBondParams::normal_stiffness, kStiffness2D, "N/m", 1, 1e16, false, false,
+         ParameterDefault::Required, 0, nullptr, 1, true, true},
+        {"shear_stiffness", &ParallelBondParams::shear_stiffness, kStiffness2D, "N/m", 0, 1e16, false, false,
+         ParameterDefault::SameAs, 0, "normal_stiffness", 1, true, true},
+        {"friction_coefficient", &ParallelBondParams::friction_coefficient, "", "", 0, 100, false, false,
+         ParameterDefault::Value, 0, nullptr, 1, true, false},
+        {"radius_multiplier", &ParallelBondParams::radius_multiplier, "", "", 0, 10, true, false,
+         ParameterDefault::Value, 1, nullptr, 1, true, true},
+        {"bond_normal_stiffness", &ParallelBondParams::bond_normal_stiffness, "Pa/m", "Pa/m", 0, 1e20, false, false,
+         ParameterDefault::Required, 0, nullptr, 1, true, true},
+        {"bond_shear_stiffness", &ParallelBondParams::bond_shear_stiffness, "Pa/m", "Pa/m", 0, 1e20, false, false,
+         ParameterDefault::SameAs, 0, "bond_normal_stiffness", 1, true, true},
+        {"bond_tensile_strength", &ParallelBondParams::bond_tensile_strength, "Pa", "Pa", 0, 1e12, false, false,
+         ParameterDefault::Required, 0, nullptr, 1, true, false},
+        {"bond_cohesion", &ParallelBondParams::bond_cohesion, "Pa", "Pa", 0, 1e12, false, false,
+         ParameterDefault::Required, 0, nullptr, 1, true, false},
+        {"bond_friction_angle", &ParallelBondParams::bond_friction_angle, "deg", "deg", 0, 90, false, true,
+         ParameterDefault::Value, 0, nullptr, std::numbers::pi / 180, true, false},
+        {"moment_contribution", &ParallelBondParams::moment_contribution, "", "", 0, 1, false, false,
+         ParameterDefault::Value, 1, nullptr, 1, true, false},
+    };
+    /// The row of the interaction table: the linear contact springs (no bond strengths of the paper's law).
+    static ContactParams contact_params(const Parameters& p) { return linear_springs(p); }
+    /// Whether bonding (bond_touching_pairs) makes bonds of this pair: it has a bond strength.
+    static bool bonds(const ContactParams&, const Parameters& p) { return p.bond_tensile_strength > 0 || p.bond_cohesion > 0; }
+    /// The springs of the critical time step (Eqs. 10-11) of a bonded pair of radii r_i, r_j: the linear springs
+    /// and the patch in parallel, and its bending and twisting springs kb_n I, kb_s J.
+    static ContactStiffness time_step_stiffness(const ContactParams&, const Parameters& p, real r_i, real r_j, int dimension) {
+        const ParallelBondStiffness k = dimension == 2 ? parallel_bond_stiffness<2>(p, r_i, r_j) : parallel_bond_stiffness<3>(p, r_i, r_j);
+        return {k.normal, k.shear, k.bending, k.twist};
+    }
+    /// The energy of slot k (parallel_bond_energy), its particles of radii r_i, r_j.
+    template <int D, typename List>
+    static real energy(const ContactParams&, const Parameters& p, const List& list, std::size_t k, real r_i, real r_j) {
+        const auto& h = std::get<History<D>>(list.history);
+        return parallel_bond_energy<D>(p, r_i, r_j, list.normal_force[k], list.shear_displacement[k], h.at(k));
+    }
+};
 
 }  // namespace rockdem

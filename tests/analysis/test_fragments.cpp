@@ -8,7 +8,7 @@ using namespace rockdem;
 TEST(Fragments, ConnectedComponentsOfIntactBondsOnly) {
     ContactList<2> c;
     auto bond = [&](Index i, Index j, bool intact) {
-        c.push_back(i, j, 0);
+        c.push_back(i, j, 0, 0);
         c.state.back() = intact ? kBonded : 0;
     };
     // 0-1-2 bonded (3), 3-4 bonded (2), 4-5 broken, 5 alone, 6 alone.
