@@ -10,10 +10,11 @@
 
 #include "contact/brittle.hpp"
 #include "contact/contact_model.hpp"
+#include "contact/parallel_bond.hpp"
 
 namespace rockdem {
 
-using ContactModels = ModelList<Brittle>;
+using ContactModels = ModelList<Brittle, ParallelBond>;
 
 /// The number of model M in the registry.
 template <typename M>
