@@ -18,6 +18,7 @@ add_executable(rockdem_tests
   engine/test_bond_pairs.cpp          # explicit bonds in one merge: the contact list of bonding one by one
   engine/test_renumbering.cpp         # space-filling-curve renumbering is a relabelling
   engine/test_simd_lanes.cpp          # the 3D pair loop in SIMD lanes gives the scalar bits
+  engine/test_contact_models.cpp      # a parallel-bond specimen: 1 vs 2 threads, never in the brittle lanes
   engine/test_confining_pressure.cpp  # the confining pressure on the exposed surface
   contact/test_bond_breakage.cpp      # P8, P9
   contact/test_contact_law.cpp

@@ -165,6 +165,14 @@ TEST(Checkpoint, Compression3DRestartedIsBitwiseIdentical) {
     straight_against_restarted<3>(kCompression3D, 250, "comp3d");
 }
 
+// A parallel bond's history (its declared fields, saved by name) and the couples go through the checkpoint too.
+TEST(Checkpoint, ParallelBondCompression3DRestartedIsBitwiseIdentical) {
+    std::string text = kCompression3D.substr(0, kCompression3D.find("normal_stiffness = 2e7"));
+    text += "model = \"parallel_bond\"\nnormal_stiffness = 2e7\nshear_stiffness = 1e7\nfriction_coefficient = 0.5\n"
+            "bond_normal_stiffness = 6e12\nbond_shear_stiffness = 3e12\nbond_tensile_strength = 7e5\nbond_cohesion = 1.6e6\n";
+    straight_against_restarted<3>(text, 250, "pbond3d");
+}
+
 /// The run loop: a run with checkpoints, then a restart from its last checkpoint into the same folder
 /// (history.csv has rows after the checkpoint: they are replaced) and into a new folder.
 TEST(Checkpoint, RunScenarioRestartWritesTheSameOutputs) {
