@@ -11,6 +11,7 @@ add_library(rockdem_engine STATIC
   core/threads.cpp
   analysis/fragments.cpp
   analysis/stress_strain.cpp
+  analysis/strength_envelope.cpp
   geometry/triangle_mesh.cpp
   geometry/wall.cpp
   neighbour/cell_grid.cpp
@@ -55,6 +56,7 @@ add_library(rockdem_scenario STATIC
   scenario/builtin.cpp
   scenario/calibration.cpp
   scenario/sweep.cpp
+  scenario/strength_envelope.cpp
   scenario/pictures.cpp
 )
 target_link_libraries(rockdem_scenario PUBLIC rockdem_io PRIVATE fmt::fmt)

@@ -31,12 +31,14 @@ add_executable(rockdem_tests
   io/test_input_limits.cpp
   analysis/test_analytical.cpp
   analysis/test_fragments.cpp
+  analysis/test_strength_envelope.cpp  # Mohr-Coulomb and Hoek-Brown fits: exact on synthetic points
   io/test_vtk_writer.cpp
   io/test_picture.cpp
   scenario/test_lab_test.cpp
   scenario/test_cutting.cpp
   scenario/test_cutting_wear.cpp
   scenario/test_quasi_static.cpp      # A11
+  scenario/test_confined.cpp          # biaxial and triaxial: the servo holds sigma_3, elastic response, envelope
   scenario/test_calibration.cpp
   scenario/test_calibrated_rocks.cpp  # the shipped calibrated rocks give their stated figures
   scenario/test_unstable_run.cpp

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <csignal>
@@ -26,6 +27,7 @@
 #include "scenario/simulation.hpp"
 #include "scenario/calibration.hpp"
 #include "scenario/run.hpp"
+#include "scenario/strength_envelope.hpp"
 #include "scenario/sweep.hpp"
 
 namespace {
@@ -92,6 +94,17 @@ int main(int argc, char** argv) {
     sweep->add_option("--set", sweep_set, "Override a key in every run: section.key=value");
     sweep->add_option("--out", sweep_out, "Output folder (default runs/sweep): run_NNN/ per run, sweep.csv, sweep.json");
     sweep->add_flag("--quiet", sweep_quiet, "No progress output");
+
+    // rockdem strength-envelope: a confined test at several confining pressures, fitted (scenario/strength_envelope.hpp).
+    auto* envelope = app.add_subcommand("strength-envelope", "Run a biaxial (2D) or triaxial (3D) scenario at several confining pressures and fit Mohr-Coulomb (phi, c) and Hoek-Brown (m_i)");
+    std::string env_scenario, env_confinements, env_out = "runs/strength_envelope";
+    std::vector<std::string> env_set;
+    bool env_quiet = false;
+    envelope->add_option("scenario", env_scenario, "Scenario file or built-in name, of scenario.type biaxial or triaxial (or made so by --set)")->required();
+    envelope->add_option("--confinements", env_confinements, "confining pressures sigma_3 [Pa], comma-separated, e.g. 0,5e6,10e6,20e6")->required();
+    envelope->add_option("--set", env_set, "Override a key in every run: section.key=value");
+    envelope->add_option("--out", env_out, "Output folder (default runs/strength_envelope): run_NNN/, envelope.csv, envelope.json, envelope.png");
+    envelope->add_flag("--quiet", env_quiet, "No progress output");
 
     auto* list = app.add_subcommand("list", "List the built-in scenarios");
     auto* show = app.add_subcommand("show", "Print a built-in scenario as a scenario file");
@@ -218,13 +231,30 @@ int main(int argc, char** argv) {
                                          force / 1e6, width == 1.0 ? " per metre of tool width" : "");
             return 0;
         }
+        // A scenario given by a file name or a built-in name: its text.
+        auto scenario_text = [](const std::string& scenario) {
+            if (const auto* b = rockdem::find_builtin_scenario(scenario); b && !std::ifstream(scenario)) return b->text;
+            return rockdem::read_input_file(scenario, "scenario file", rockdem::kMaxTomlFileBytes);
+        };
+        if (envelope->parsed()) {
+            const auto confinements = rockdem::parse_confinements(env_confinements);
+            const auto j = rockdem::run_strength_envelope(scenario_text(env_scenario), env_scenario, confinements, env_set, env_out, env_quiet);
+            const auto& mc = j["mohr_coulomb"];
+            const auto& hb = j["hoek_brown"];
+            for (const auto& p : j["points"])
+                std::cout << fmt::format("  sigma_3 = {:8.4g} MPa: peak sigma_1 = {:8.4g} MPa, sigma_1 - sigma_3 = {:8.4g} MPa\n",
+                                         p["confining_pressure"].get<double>() / 1e6, p["peak_stress"].get<double>() / 1e6,
+                                         p["peak_deviatoric_stress"].get<double>() / 1e6);
+            std::cout << fmt::format("Mohr-Coulomb: phi = {:.2f} deg, c = {:.4g} MPa (sigma_1 = {:.4g} MPa + {:.4g} sigma_3)\n",
+                                     mc["friction_angle_deg"].is_number() ? mc["friction_angle_deg"].get<double>() : std::nan(""),
+                                     mc["cohesion"].is_number() ? mc["cohesion"].get<double>() / 1e6 : std::nan(""),
+                                     mc["intercept"].get<double>() / 1e6, mc["slope"].get<double>());
+            std::cout << fmt::format("Hoek-Brown: m_i = {:.4g}, sigma_c = {:.4g} MPa ({}); {}/envelope.csv, envelope.json, envelope.png\n",
+                                     hb["m_i"].get<double>(), hb["ucs"].get<double>() / 1e6, hb["ucs_source"].get<std::string>(), env_out);
+            return 0;
+        }
         if (sweep->parsed()) {
-            std::string text, name = sweep_scenario;
-            if (const auto* b = rockdem::find_builtin_scenario(sweep_scenario); b && !std::ifstream(sweep_scenario)) {
-                text = b->text;
-            } else {
-                text = rockdem::read_input_file(sweep_scenario, "scenario file", rockdem::kMaxTomlFileBytes);
-            }
+            const std::string name = sweep_scenario, text = scenario_text(sweep_scenario);
             std::vector<rockdem::SweepAxis> axes;
             for (const auto& v : sweep_vary) axes.push_back(rockdem::parse_sweep_axis(v));
             const auto table = rockdem::run_sweep(text, name, axes, sweep_set, sweep_out, sweep_quiet);

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "scenario/cutting.hpp"
 #include "scenario/pictures.hpp"
 
 namespace rockdem {
@@ -22,7 +23,15 @@ real mean_displacement(const ParticleStore<D>& p, const std::vector<Index>& grou
     return s / real(group.size());
 }
 
+/// The confined test's consolidation: every wall within this fraction of sigma_3, for one P-wave transit time.
+constexpr real kConsolidationTolerance = 0.01;
+
 }  // namespace
+
+real StressServo::speed(real target, real stress, real area, real stiffness, long contacts, real dt) const {
+    const real gain = alpha * area / (stiffness * real(std::max(contacts, 1L)) * dt);
+    return std::clamp(gain * (target - stress), -max_speed, max_speed);
+}
 
 template <int D>
 real gauge_section_area(const ParticleStore<D>& p, int axis, real level, real thickness) {
@@ -46,6 +55,7 @@ std::string LabTest<D>::type() const {
     switch (spec_.kind) {
         case LabTestKind::UnconfinedCompression: return "compression";
         case LabTestKind::DirectTension: return "tension";
+        case LabTestKind::ConfinedCompression: return D == 2 ? "biaxial" : "triaxial";
         default: return "brazilian";
     }
 }
@@ -72,6 +82,7 @@ void LabTest<D>::setup(World<D>& world) {
     const real density = world.materials[spec_.rock_material].density;
     const real modulus = D == 2 ? rock.normal_stiffness : rock.normal_stiffness / r_mean;
     ramp_ = spec_.ramp_time > 0 ? spec_.ramp_time : 10.0 * length0_ / std::sqrt(modulus / density);
+    transit_ = length0_ / std::sqrt(modulus / density);
 
     const real band = spec_.side_band > 0 ? spec_.side_band : r_max;
     for (Index i = 0; i < p.size(); ++i) {
@@ -118,6 +129,98 @@ void LabTest<D>::setup(World<D>& world) {
     down[axis_] = -1;
     bottom_ = world.add_plane("bottom_platen", lo, up, platen_material);
     top_ = world.add_plane("top_platen", hi, down, platen_material);
+    if (!confined()) return;
+
+    // Confined: a pair of frictionless lateral walls (the platens' material) on every other axis, touching the
+    // specimen, all servo-controlled to sigma_3.
+    const real sigma3 = spec_.confining_pressure;
+    const real stiffness_modulus = rock_modulus<D>(rock.normal_stiffness, r_mean);
+    if (!(sigma3 <= stiffness_modulus))
+        throw InputError("", "scenario.confining_pressure",
+                         fmt::format("{:g} Pa is outside [0, {:g}] Pa: at most the rock's modulus E* (its contact stiffness "
+                                     "k_n = {:g} {} scaled as for the cutting test's confining pressure)",
+                                     sigma3, stiffness_modulus, rock.normal_stiffness, D == 2 ? "Pa" : "N/m"));
+    walls_[std::size_t(axis_)] = {bottom_, top_};
+    for (int k = 0; k < D; ++k) {
+        if (k == axis_) continue;
+        Vec<D> low{}, high{}, inward_low{}, inward_high{};
+        low[k] = b.lo[k], high[k] = b.hi[k], inward_low[k] = 1, inward_high[k] = -1;
+        walls_[std::size_t(k)] = {world.add_plane(fmt::format("lateral_wall_-{}", "xyz"[k]), low, inward_low, platen_material),
+                                  world.add_plane(fmt::format("lateral_wall_+{}", "xyz"[k]), high, inward_high, platen_material)};
+    }
+    wall_stiffness_ = c.normal_stiffness;
+    // v_max: ten times the platen speed, still far below the wave speed, and fast enough to follow a cracked
+    // specimen's dilatancy (its lateral strain rate can exceed the axial one; at v_max = the platen speed the
+    // walls fall behind once bonds break and sigma_3 runs away).
+    servo_.max_speed = 100 * spec_.loading_speed;
+    // Consolidation: the walls travel about sigma_3 / E* of the specimen's size at up to v_max; it must
+    // settle within 100 transit times more than ten times that.
+    real size = 0;
+    for (int k = 0; k < D; ++k) size = std::max(size, b.hi[k] - b.lo[k]);
+    consolidation_limit_ = 100 * transit_ + 10 * (sigma3 / stiffness_modulus) * size / servo_.max_speed;
+    load_start_ = sigma3 > 0 ? -1.0 : 0.0;  // no confinement: the axial loading starts at once
+    for (int k = 0; k < D; ++k) separation0_[std::size_t(k)] = b.hi[k] - b.lo[k];
+}
+
+template <int D>
+real LabTest<D>::wall_position(const World<D>& world, int k, int side) const {
+    return world.primitives[std::size_t(world.walls[std::size_t(walls_[std::size_t(k)][std::size_t(side)])].first_primitive)].vertex[0][k];
+}
+
+template <int D>
+real LabTest<D>::separation(const World<D>& world, int k) const {
+    return wall_position(world, k, 1) - wall_position(world, k, 0);
+}
+
+template <int D>
+real LabTest<D>::wall_area(const World<D>& world, int k) const {
+    real area = D == 2 ? world.settings.thickness : 1.0;
+    for (int m = 0; m < D; ++m)
+        if (m != k) area *= separation(world, m);
+    return area;
+}
+
+template <int D>
+real LabTest<D>::wall_stress(const World<D>& world, int k, int side) const {
+    // The particles push the wall outward, against its inward normal +-e_k: sigma = -F.n / A, compression positive.
+    const real force = world.walls[std::size_t(walls_[std::size_t(k)][std::size_t(side)])].force[k];
+    return (side == 0 ? -force : force) / wall_area(world, k);
+}
+
+template <int D>
+void LabTest<D>::servo_walls(World<D>& world, bool platens) const {
+    std::vector<long> touching(world.walls.size(), 0);  // N_c of each wall: its contacts that carried a force
+    for (std::size_t q = 0; q < world.wall_contacts.size(); ++q)
+        if (world.wall_contacts.touching(q)) ++touching[std::size_t(world.primitives[std::size_t(world.wall_contacts.j[q])].wall)];
+    for (int k = 0; k < D; ++k) {
+        if (k == axis_ && !platens) continue;
+        for (int side = 0; side < 2; ++side) {
+            const Index w = walls_[std::size_t(k)][std::size_t(side)];
+            const real v = servo_.speed(spec_.confining_pressure, wall_stress(world, k, side), wall_area(world, k), wall_stiffness_,
+                                        touching[std::size_t(w)], world.time_step());
+            Vec<D> velocity{};
+            velocity[k] = side == 0 ? v : -v;  // along the inward normal
+            world.walls[std::size_t(w)].velocity = velocity;
+        }
+    }
+}
+
+template <int D>
+void LabTest<D>::measure_consolidation(const World<D>& world, real lateral_error) {
+    const real error = std::max(lateral_error, std::abs(axial_stress_ - spec_.confining_pressure));
+    if (error > kConsolidationTolerance * spec_.confining_pressure) held_since_ = -1;
+    else if (held_since_ < 0) held_since_ = world.time();
+    if (held_since_ >= 0 && world.time() - held_since_ >= transit_) {  // consolidated: the axial loading starts
+        load_start_ = world.time();
+        closing0_ = world.walls[std::size_t(bottom_)].displacement[axis_] - world.walls[std::size_t(top_)].displacement[axis_];
+        for (int k = 0; k < D; ++k) separation0_[std::size_t(k)] = separation(world, k);
+        broken_at_load_start_ = world.broken_bond_count();
+    } else if (world.time() > consolidation_limit_) {
+        throw RunError(fmt::format("{} test: the walls did not hold the confining pressure {:g} Pa within {:g}% for a transit "
+                                   "time ({:g} s) within {:g} s of consolidation (largest error now {:g} Pa)",
+                                   type(), spec_.confining_pressure, 100 * kConsolidationTolerance, transit_,
+                                   consolidation_limit_, error));
+    }
 }
 
 template <int D>
@@ -127,21 +230,29 @@ real LabTest<D>::current_speed(real time) const {
 
 template <int D>
 real LabTest<D>::time_limit(const World<D>&) const {
-    // Time to reach max_strain at full speed (the gauge length changes at twice the platen speed), plus the ramp.
-    return ramp_ + 1.2 * spec_.max_strain * length0_ / (2 * spec_.loading_speed);
+    // Time to reach max_strain at full speed (the gauge length changes at twice the platen speed), plus the ramp
+    // (and the confined test's consolidation at its longest).
+    const real loading = ramp_ + 1.2 * spec_.max_strain * length0_ / (2 * spec_.loading_speed);
+    return confined() ? consolidation_limit_ + loading : loading;
 }
 
 template <int D>
 StepEstimate LabTest<D>::expected_steps(const World<D>& world) const {
     // The strain target at full speed; the ramp counts half (the speed rises linearly over it).
-    const real time = 0.5 * ramp_ + spec_.max_strain * length0_ / (2 * spec_.loading_speed);
+    const real loading = 0.5 * ramp_ + spec_.max_strain * length0_ / (2 * spec_.loading_speed);
+    const real time = confined() ? consolidation_limit_ + loading : loading;
     return {time / world.time_step(), std::string("scenario.max_strain, scenario.loading_speed, ") +
-                                          (spec_.ramp_time > 0 ? "scenario.ramp_time, " : "") + "simulation.time_step"};
+                                          (spec_.ramp_time > 0 ? "scenario.ramp_time, " : "") +
+                                          (confined() ? "scenario.confining_pressure, " : "") + "simulation.time_step"};
 }
 
 template <int D>
 void LabTest<D>::before_step(World<D>& world) {
-    const real v = current_speed(world.time());
+    if (confined()) {
+        servo_walls(world, load_start_ < 0);  // the platens too while consolidating
+        if (load_start_ < 0) return;
+    }
+    const real v = current_speed(world.time() - load_start_);
     Vec<D> up{};
     up[axis_] = v;
     if (spec_.kind == LabTestKind::DirectTension) {
@@ -178,31 +289,56 @@ void LabTest<D>::after_step(const World<D>& world) {
         pt.axial_strain = closing / length0_;
     }
     const real force = 0.5 * (f_top + f_bottom);
-    if (spec_.kind == LabTestKind::Brazilian) {
+    if (confined()) {
+        // sigma_1 and the lateral walls' stresses over the present areas between the walls.
+        axial_stress_ = force / wall_area(world, axis_);
+        real sum = 0, error = 0;
+        for (int k = 0; k < D; ++k)
+            for (int side = 0; side < 2 && k != axis_; ++side) {
+                const real stress = wall_stress(world, k, side);
+                sum += stress, error = std::max(error, std::abs(stress - spec_.confining_pressure));
+            }
+        lateral_stress_ = sum / real(2 * (D - 1));
+        if (load_start_ < 0) {
+            measure_consolidation(world, error);
+            return;
+        }
+        // Strains from the consolidated state; the curve's stress is the deviatoric stress q = sigma_1 - sigma_3.
+        const real closing = world.walls[std::size_t(bottom_)].displacement[axis_] - world.walls[std::size_t(top_)].displacement[axis_];
+        pt.axial_strain = (closing - closing0_) / separation0_[std::size_t(axis_)];
+        pt.lateral_strain = (separation(world, 0) - separation0_[0]) / separation0_[0];
+        pt.stress = axial_stress_ - spec_.confining_pressure;
+        lateral_curve_.push_back(lateral_stress_), lateral_error_.push_back(error);
+    } else if (spec_.kind == LabTestKind::Brazilian) {
         const real thickness = D == 2 ? world.settings.thickness : area_ / width0_;
         pt.stress = 2.0 * force / (std::numbers::pi * diameter_ * thickness);  // sigma_t = 2F/(pi D t)
     } else {
         pt.stress = force / area_;
     }
-    pt.lateral_strain = (mean_displacement(p, right_side_, 0) - mean_displacement(p, left_side_, 0)) / width0_;
+    if (!confined()) pt.lateral_strain = (mean_displacement(p, right_side_, 0) - mean_displacement(p, left_side_, 0)) / width0_;
     curve_.push_back(pt);
     platen_mismatch_.push_back(std::abs(force) > 0 ? std::abs(f_top - f_bottom) / std::abs(force) : 0.0);
     last_ = pt;
     peak_ = std::max(peak_, pt.stress);
     // A drop counts as failure only after the speed ramp and once bonds have broken: while the platens seat
     // on a small specimen the force can rise and fall with no damage, and stopping there reads a false peak.
-    const bool failing = world.time() > ramp_ && world.broken_bond_count() > 0;
+    const bool failing = world.time() - load_start_ > ramp_ && world.broken_bond_count() > broken_at_load_start_;
     if ((failing && peak_ > 0 && pt.stress < spec_.stop_fraction * peak_ && curve_.size() > 10) || pt.axial_strain > spec_.max_strain)
         finished_ = true;
 }
 
 template <int D>
 std::vector<std::string> LabTest<D>::history_columns() const {
+    if (confined())  // strains from the consolidated state (0 while consolidating, loading = 0)
+        return {"axial_strain", "lateral_strain", "axial_stress [Pa]", "lateral_stress [Pa]", "deviatoric_stress [Pa]", "loading"};
     return {"axial_strain", "lateral_strain", spec_.kind == LabTestKind::Brazilian ? "tensile_stress [Pa]" : "axial_stress [Pa]"};
 }
 
 template <int D>
 std::vector<real> LabTest<D>::history_values() const {
+    if (confined())
+        return {last_.axial_strain, last_.lateral_strain, axial_stress_, lateral_stress_, axial_stress_ - spec_.confining_pressure,
+                load_start_ < 0 ? 0.0 : 1.0};
     return {last_.axial_strain, last_.lateral_strain, last_.stress};
 }
 
@@ -242,6 +378,30 @@ nlohmann::json LabTest<D>::results(const World<D>& world) const {
         j["poisson_ratio"] = r.poisson_ratio;
         j["poisson_ratio_method"] = "slope of lateral expansion against axial strain on the same window";
         j["compressive_strength"] = r.peak_stress;
+    } else if (confined()) {
+        const real sigma3 = spec_.confining_pressure;
+        j["confining_pressure"] = sigma3;
+        j["peak_stress"] = r.peak_stress + sigma3;
+        j["peak_deviatoric_stress"] = r.peak_stress;
+        j["peak_stress_note"] =
+            "peak_stress: the peak axial stress sigma_1 (platen force over the present area between the lateral walls); "
+            "peak_deviatoric_stress: its sigma_1 - sigma_3; strains from the consolidated state";
+        j["youngs_modulus_method"] =
+            "least-squares slope of sigma_1 - sigma_3 against the axial strain between 40% and 60% of its peak (E_t50)";
+        j["poisson_ratio"] = r.poisson_ratio;
+        j["poisson_ratio_method"] = "slope of the lateral walls' separation (x) against the axial strain on the same window";
+        j["consolidation_time"] = load_start_;
+        if (!lateral_curve_.empty() && r.peak_index < lateral_curve_.size()) {
+            // The servo's hold from the start of the loading to the peak: the largest error of a lateral wall in
+            // any step (a burst of bond breaks sends a short wave into the walls), and the mean of that error.
+            real largest = 0, sum = 0;
+            for (std::size_t k = 0; k <= r.peak_index; ++k) largest = std::max(largest, lateral_error_[k]), sum += lateral_error_[k];
+            const real mean = sum / real(r.peak_index + 1);
+            j["lateral_stress_at_peak"] = lateral_curve_[r.peak_index];
+            j["lateral_stress_max_error"] = largest;
+            j["lateral_stress_mean_error"] = mean;
+            if (sigma3 > 0) j["lateral_stress_max_relative_error"] = largest / sigma3, j["lateral_stress_mean_relative_error"] = mean / sigma3;
+        }
     } else {
         j["tensile_strength"] = r.peak_stress;
     }
@@ -265,7 +425,14 @@ std::string LabTest<D>::result_table(const World<D>& world) const {
     const CurveReading r = reading();
     std::string s = fmt::format("{} test, {} particles, {} of {} bonds broken\n", type(), world.particles.size(),
                                 world.broken_bond_count(), bonds_initial_);
-    if (spec_.kind == LabTestKind::UnconfinedCompression) {
+    if (confined()) {
+        s += fmt::format("  confining pressure sigma_3  {:10.4g} MPa\n", spec_.confining_pressure / 1e6);
+        s += fmt::format("  Young's modulus E (E_t50)   {:10.4g} GPa\n", r.youngs_modulus / 1e9);
+        s += fmt::format("  Poisson's ratio             {:10.4g}\n", r.poisson_ratio);
+        s += fmt::format("  peak axial stress sigma_1   {:10.4g} MPa at strain {:.4g}\n", (r.peak_stress + spec_.confining_pressure) / 1e6,
+                         r.strain_at_peak);
+        s += fmt::format("  peak sigma_1 - sigma_3      {:10.4g} MPa\n", r.peak_stress / 1e6);
+    } else if (spec_.kind == LabTestKind::UnconfinedCompression) {
         s += fmt::format("  Young's modulus E (E_t50)   {:10.4g} GPa\n", r.youngs_modulus / 1e9);
         s += fmt::format("  Poisson's ratio             {:10.4g}\n", r.poisson_ratio);
         s += fmt::format("  compressive strength        {:10.4g} MPa at strain {:.4g}\n", r.peak_stress / 1e6, r.strain_at_peak);
@@ -288,6 +455,14 @@ void LabTest<D>::save(CheckpointWriter& out) const {
     out.value<std::int64_t>(bonds_initial_);
     out.array(curve_), out.array(platen_mismatch_);
     out.value(peak_), out.flag(finished_), out.value(last_);
+    if (!confined()) return;
+    out.tag("CONF");
+    for (const auto& pair : walls_) out.value(pair[0]), out.value(pair[1]);
+    out.value(load_start_), out.value(transit_), out.value(consolidation_limit_), out.value(held_since_), out.value(closing0_);
+    for (real s : separation0_) out.value(s);
+    out.value<std::int64_t>(broken_at_load_start_);
+    out.value(axial_stress_), out.value(lateral_stress_);
+    out.array(lateral_curve_), out.array(lateral_error_);
 }
 
 template <int D>
@@ -333,6 +508,34 @@ void LabTest<D>::load(CheckpointReader& in, const World<D>& world) {
     bonds_initial_ = bonds_initial;
     curve_ = std::move(curve), platen_mismatch_ = std::move(mismatch);
     peak_ = peak, finished_ = finished, last_ = last;
+    if (!confined()) return;
+    in.tag("CONF");
+    std::array<std::array<Index, 2>, D> confined_walls{};
+    for (auto& pair : confined_walls)
+        for (Index& w : pair) {
+            in.value(w);
+            if (w < 0 || w >= walls) in.fail("confined test: a lateral wall does not match the scenario");
+        }
+    real load_start, transit, limit, held_since, closing0;
+    in.value(load_start), in.value(transit), in.value(limit), in.value(held_since), in.value(closing0);
+    std::array<real, D> separation0{};
+    for (real& s : separation0) in.value(s);
+    const long broken_at_load_start = long(in.value<std::int64_t>());
+    real axial_stress, lateral_stress;
+    in.value(axial_stress), in.value(lateral_stress);
+    auto lateral_curve = in.array<real>("lateral stress", curve_.size());
+    auto lateral_error = in.array<real>("lateral stress error", curve_.size());
+    for (real v : {load_start, held_since, closing0, axial_stress, lateral_stress}) in.check(v, "lab_test.confined_state", nullptr, -1, R::finite(""));
+    for (real v : {transit, limit}) in.check(v, "lab_test.consolidation_time", nullptr, -1, R::non_negative("s"));
+    for (real v : separation0) in.check(v, "lab_test.wall_separation", nullptr, -1, R::Range{0, kMaxMagnitude, "m", true});
+    if (broken_at_load_start < 0) in.refuse("lab_test.broken_at_load_start", nullptr, -1, fmt::format("{} is below 0", broken_at_load_start));
+    in.check_each(lateral_curve, "lab_test.lateral_stress", "point", R::finite("Pa"));
+    in.check_each(lateral_error, "lab_test.lateral_stress_error", "point", R::finite("Pa"));
+    walls_ = confined_walls;
+    load_start_ = load_start, transit_ = transit, consolidation_limit_ = limit, held_since_ = held_since, closing0_ = closing0;
+    separation0_ = separation0, broken_at_load_start_ = broken_at_load_start;
+    axial_stress_ = axial_stress, lateral_stress_ = lateral_stress;
+    lateral_curve_ = std::move(lateral_curve), lateral_error_ = std::move(lateral_error);
 }
 
 template <int D>

@@ -4,8 +4,14 @@
 // 2D: stresses are forces per metre of thickness divided by the specimen width (F / (W t), t = thickness). The
 // direct tension test divides by its gauge section instead: the particles' section by the mid plane between
 // the grips (gauge_section_area), the width that carries the load.
+// The confined compression test (biaxial in 2D, triaxial on a box in 3D) adds a pair of lateral walls on every
+// axis across the load, servo-controlled to the confining pressure sigma_3: first all walls (platens too)
+// consolidate the specimen isotropically to sigma_3, then the platens are driven as in the unconfined test while
+// the lateral walls hold sigma_3 (docs/confined_tests.md). Its stresses are the walls' forces over the present
+// areas between the walls.
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include "analysis/stress_strain.hpp"
@@ -13,7 +19,7 @@
 
 namespace rockdem {
 
-enum class LabTestKind { UnconfinedCompression, DirectTension, Brazilian };
+enum class LabTestKind { UnconfinedCompression, DirectTension, Brazilian, ConfinedCompression };
 
 struct LabTestSpec {
     LabTestKind kind = LabTestKind::UnconfinedCompression;
@@ -27,7 +33,21 @@ struct LabTestSpec {
     real grip_thickness = 0.0;     ///< tension: thickness of each gripped end layer [m]; 0: 2 r_max
     real side_band = 0.0;          ///< particles within this distance of a free side give the lateral strain; 0: r_max
     real cross_section = 0.0;      ///< loaded area (3D) [m^2]; 0: the bounding box (tension: the gauge section)
+    real confining_pressure = 0.0; ///< confined compression: sigma_3, held by the servo-controlled lateral walls [Pa]
 };
+
+/// The servo of a wall held at a target stress (PFC's practice): it moves along its inward normal at
+/// v = G (sigma_target - sigma), with the gain G = alpha A / (k_w N_c dt) that would close the fraction alpha of
+/// the stress error in one step (A: the wall's area, k_w N_c: the stiffness of its N_c touching contacts), and
+/// |v| at most v_max. A wall touching nothing counts N_c = 1.
+struct StressServo {
+    real alpha = 0.5;
+    real max_speed = 0;  ///< v_max [m/s]
+    /// The inward speed [m/s] of a wall of `area` [m^2] (2D: per metre of thickness) whose `contacts` touching
+    /// contacts of stiffness `stiffness` carry `stress` [Pa], for the target `target` [Pa], at the time step dt.
+    real speed(real target, real stress, real area, real stiffness, long contacts, real dt) const;
+};
+
 
 /// The gauge section [m^2]: the extent across the axis of the particles' section by the plane x_axis = level,
 /// from its first to its last solid point. A particle that the plane cuts at a distance h < r from its centre
@@ -65,6 +85,15 @@ public:
 
 private:
     real current_speed(real time) const;
+    bool confined() const { return spec_.kind == LabTestKind::ConfinedCompression; }
+    // The confined test's walls: walls_[k] = {the wall at the low end of axis k, the one at the high end}
+    // (axis_: the platens), their present positions, separations and areas, and the stress on a wall.
+    real wall_position(const World<D>& world, int k, int side) const;
+    real separation(const World<D>& world, int k) const;
+    real wall_area(const World<D>& world, int k) const;
+    real wall_stress(const World<D>& world, int k, int side) const;
+    void servo_walls(World<D>& world, bool platens) const;
+    void measure_consolidation(const World<D>& world, real lateral_error);
     LabTestSpec spec_;
     int axis_ = D - 1;  ///< loading axis: y in 2D, z in 3D
     Index bottom_ = -1, top_ = -1;  ///< platen walls (compression, Brazilian)
@@ -80,6 +109,20 @@ private:
     real peak_ = 0;
     bool finished_ = false;
     CurvePoint last_{};
+    // Confined compression only (the other tests keep load_start_ = 0 and nothing else).
+    std::array<std::array<Index, 2>, D> walls_{};
+    StressServo servo_;
+    real wall_stiffness_ = 0;     ///< k_n of a wall-rock contact [N/m] (2D: Pa, per metre)
+    real load_start_ = 0;         ///< time the axial loading began, after the consolidation [s]; < 0 while consolidating
+    real transit_ = 0;            ///< P-wave transit time along the axis [s]
+    real consolidation_limit_ = 0;  ///< the consolidation must hold sigma_3 within this time [s]
+    real held_since_ = -1;        ///< time since which every wall holds sigma_3 within the tolerance [s]; < 0: not now
+    real closing0_ = 0;           ///< platen closing at the start of the axial loading [m]
+    std::array<real, D> separation0_{};  ///< wall separations at the start of the axial loading [m]
+    long broken_at_load_start_ = 0;
+    real axial_stress_ = 0, lateral_stress_ = 0;  ///< sigma_1 and the lateral walls' mean stress, this step [Pa]
+    std::vector<real> lateral_curve_;  ///< per curve point: the lateral walls' mean stress [Pa]
+    std::vector<real> lateral_error_;  ///< per curve point: the largest |sigma_wall - sigma_3| of a lateral wall [Pa]
 };
 
 }  // namespace rockdem

@@ -14,9 +14,9 @@ namespace rockdem::scenario_reading {
 
 namespace {
 
-/// The laboratory tests (scenario/lab_test.hpp): unconfined compression, direct tension, Brazilian.
-template <int D, LabTestKind kind>
-std::unique_ptr<Experiment<D>> read_lab_test(TableReader& s, Index rock_material) {
+/// The keys of the laboratory tests (scenario/lab_test.hpp) shared by all of them.
+template <int D>
+LabTestSpec read_lab_test_spec(TableReader& s, Index rock_material, LabTestKind kind) {
     LabTestSpec spec;
     spec.kind = kind;
     spec.rock_material = rock_material;
@@ -32,6 +32,26 @@ std::unique_ptr<Experiment<D>> read_lab_test(TableReader& s, Index rock_material
     }
     spec.side_band = s.number("side_band", non_negative("m"), 0.0);
     if constexpr (D == 3) spec.cross_section = s.number("cross_section", non_negative("m^2"), 0.0);
+    return spec;
+}
+
+/// The laboratory tests (scenario/lab_test.hpp): unconfined compression, direct tension, Brazilian.
+template <int D, LabTestKind kind>
+std::unique_ptr<Experiment<D>> read_lab_test(TableReader& s, Index rock_material) {
+    return std::make_unique<LabTest<D>>(read_lab_test_spec<D>(s, rock_material, kind));
+}
+
+/// The confined compression test of dimension `dimension` (biaxial: 2, triaxial: 3) and its confining
+/// pressure sigma_3, held by servo-controlled lateral walls.
+template <int D, int dimension>
+std::unique_ptr<Experiment<D>> read_confined_test(TableReader& s, Index rock_material) {
+    if (D != dimension)
+        s.fail("type", D == 2 ? "\"triaxial\" is the 3D confined test: use \"biaxial\" in 2D (or simulation.dimension = 3)"
+                              : "\"biaxial\" is the 2D confined test: use \"triaxial\" in 3D (or simulation.dimension = 2)");
+    if (s.has("cross_section"))
+        s.fail("cross_section", "the triaxial test's stresses use the present areas between its walls (allowed here: none)");
+    LabTestSpec spec = read_lab_test_spec<D>(s, rock_material, LabTestKind::ConfinedCompression);
+    spec.confining_pressure = s.number("confining_pressure", non_negative("Pa"), 0.0);
     return std::make_unique<LabTest<D>>(spec);
 }
 
@@ -153,6 +173,8 @@ const std::vector<ExperimentType<D>>& experiment_types() {
         {"compression", read_lab_test<D, LabTestKind::UnconfinedCompression>},
         {"tension", read_lab_test<D, LabTestKind::DirectTension>},
         {"brazilian", read_lab_test<D, LabTestKind::Brazilian>},
+        {"biaxial", read_confined_test<D, 2>},
+        {"triaxial", read_confined_test<D, 3>},
         {"cutting", read_cutting_test<D>},
     };
     return types;
