@@ -30,7 +30,7 @@ constexpr real kConsolidationTolerance = 0.01;
 
 real StressServo::speed(real target, real stress, real area, real stiffness, long contacts, real dt) const {
     const real gain = alpha * area / (stiffness * real(std::max(contacts, 1L)) * dt);
-    return std::clamp(gain * (target - stress), -max_speed, max_speed);
+    return std::clamp(gain * (target - stress), -max_outward_speed, max_inward_speed);
 }
 
 template <int D>
@@ -131,7 +131,7 @@ void LabTest<D>::setup(World<D>& world) {
     top_ = world.add_plane("top_platen", hi, down, platen_material);
     if (!confined()) return;
 
-    // Confined: a pair of frictionless lateral walls (the platens' material) on every other axis, touching the
+    // Confined: a pair of frictionless lateral walls (as stiff as the platens) on every other axis, touching the
     // specimen, all servo-controlled to sigma_3.
     const real sigma3 = spec_.confining_pressure;
     const real stiffness_modulus = rock_modulus<D>(rock.normal_stiffness, r_mean);
@@ -140,24 +140,34 @@ void LabTest<D>::setup(World<D>& world) {
                          fmt::format("{:g} Pa is outside [0, {:g}] Pa: at most the rock's modulus E* (its contact stiffness "
                                      "k_n = {:g} {} scaled as for the cutting test's confining pressure)",
                                      sigma3, stiffness_modulus, rock.normal_stiffness, D == 2 ? "Pa" : "N/m"));
+    Material lateral;
+    lateral.name = "lateral_wall";
+    Index lateral_material = world.find_material(lateral.name);
+    if (lateral_material < 0) lateral_material = world.add_material(lateral);
+    ContactParams frictionless = c;  // the platens' stiffness; no friction whatever the platens' is
+    frictionless.friction_coefficient = 0;
+    world.set_interaction(spec_.rock_material, lateral_material, frictionless);
     walls_[std::size_t(axis_)] = {bottom_, top_};
     for (int k = 0; k < D; ++k) {
         if (k == axis_) continue;
         Vec<D> low{}, high{}, inward_low{}, inward_high{};
         low[k] = b.lo[k], high[k] = b.hi[k], inward_low[k] = 1, inward_high[k] = -1;
-        walls_[std::size_t(k)] = {world.add_plane(fmt::format("lateral_wall_-{}", "xyz"[k]), low, inward_low, platen_material),
-                                  world.add_plane(fmt::format("lateral_wall_+{}", "xyz"[k]), high, inward_high, platen_material)};
+        walls_[std::size_t(k)] = {world.add_plane(fmt::format("lateral_wall_-{}", "xyz"[k]), low, inward_low, lateral_material),
+                                  world.add_plane(fmt::format("lateral_wall_+{}", "xyz"[k]), high, inward_high, lateral_material)};
     }
     wall_stiffness_ = c.normal_stiffness;
-    // v_max: ten times the platen speed, still far below the wave speed, and fast enough to follow a cracked
-    // specimen's dilatancy (its lateral strain rate can exceed the axial one; at v_max = the platen speed the
-    // walls fall behind once bonds break and sigma_3 runs away).
-    servo_.max_speed = 100 * spec_.loading_speed;
-    // Consolidation: the walls travel about sigma_3 / E* of the specimen's size at up to v_max; it must
+    // A wall pushes the specimen no faster than the platens do (a faster wall, from a gap or after a burst of
+    // breaks, strikes it with a stress of about rho c v and breaks bonds); it retreats at up to 100 times that,
+    // still far below the wave speed, to follow a cracked specimen's dilatancy (its lateral strain rate can
+    // exceed the axial one: at 10 times the platen speed the walls fell behind at the peak and sigma_3 rose by
+    // a quarter on the 145-disc specimen of docs/confined_tests.md).
+    servo_.max_inward_speed = spec_.loading_speed;
+    servo_.max_outward_speed = 100 * spec_.loading_speed;
+    // Consolidation: the walls travel about sigma_3 / E* of the specimen's size at up to v_in; it must
     // settle within 100 transit times more than ten times that.
     real size = 0;
     for (int k = 0; k < D; ++k) size = std::max(size, b.hi[k] - b.lo[k]);
-    consolidation_limit_ = 100 * transit_ + 10 * (sigma3 / stiffness_modulus) * size / servo_.max_speed;
+    consolidation_limit_ = 100 * transit_ + 10 * (sigma3 / stiffness_modulus) * size / servo_.max_inward_speed;
     load_start_ = sigma3 > 0 ? -1.0 : 0.0;  // no confinement: the axial loading starts at once
     for (int k = 0; k < D; ++k) separation0_[std::size_t(k)] = b.hi[k] - b.lo[k];
 }
@@ -206,19 +216,25 @@ void LabTest<D>::servo_walls(World<D>& world, bool platens) const {
 }
 
 template <int D>
-void LabTest<D>::measure_consolidation(const World<D>& world, real lateral_error) {
-    const real error = std::max(lateral_error, std::abs(axial_stress_ - spec_.confining_pressure));
-    if (error > kConsolidationTolerance * spec_.confining_pressure) held_since_ = -1;
-    else if (held_since_ < 0) held_since_ = world.time();
-    if (held_since_ >= 0 && world.time() - held_since_ >= transit_) {  // consolidated: the axial loading starts
+void LabTest<D>::measure_consolidation(const World<D>& world) {
+    // Every wall's stress averaged over windows of one transit time (the small specimen's waves average out).
+    for (int k = 0; k < D; ++k)
+        for (int side = 0; side < 2; ++side) window_sum_[std::size_t(k)][std::size_t(side)] += wall_stress(world, k, side);
+    ++window_steps_;
+    if (world.time() - window_start_ < transit_) return;
+    real error = 0;  // the largest error of a wall's window mean
+    for (const auto& pair : window_sum_)
+        for (real sum : pair) error = std::max(error, std::abs(sum / real(window_steps_) - spec_.confining_pressure));
+    window_start_ = world.time(), window_steps_ = 0, window_sum_ = {};
+    if (error <= kConsolidationTolerance * spec_.confining_pressure) {  // consolidated: the axial loading starts
         load_start_ = world.time();
         closing0_ = world.walls[std::size_t(bottom_)].displacement[axis_] - world.walls[std::size_t(top_)].displacement[axis_];
         for (int k = 0; k < D; ++k) separation0_[std::size_t(k)] = separation(world, k);
         broken_at_load_start_ = world.broken_bond_count();
     } else if (world.time() > consolidation_limit_) {
-        throw RunError(fmt::format("{} test: the walls did not hold the confining pressure {:g} Pa within {:g}% for a transit "
-                                   "time ({:g} s) within {:g} s of consolidation (largest error now {:g} Pa)",
-                                   type(), spec_.confining_pressure, 100 * kConsolidationTolerance, transit_,
+        throw RunError(fmt::format("{} test: the walls' stresses, averaged over a transit time ({:g} s), did not come within "
+                                   "{:g}% of the confining pressure {:g} Pa within {:g} s of consolidation (largest error now {:g} Pa)",
+                                   type(), transit_, 100 * kConsolidationTolerance, spec_.confining_pressure,
                                    consolidation_limit_, error));
     }
 }
@@ -300,7 +316,7 @@ void LabTest<D>::after_step(const World<D>& world) {
             }
         lateral_stress_ = sum / real(2 * (D - 1));
         if (load_start_ < 0) {
-            measure_consolidation(world, error);
+            measure_consolidation(world);
             return;
         }
         // Strains from the consolidated state; the curve's stress is the deviatoric stress q = sigma_1 - sigma_3.
@@ -458,7 +474,9 @@ void LabTest<D>::save(CheckpointWriter& out) const {
     if (!confined()) return;
     out.tag("CONF");
     for (const auto& pair : walls_) out.value(pair[0]), out.value(pair[1]);
-    out.value(load_start_), out.value(transit_), out.value(consolidation_limit_), out.value(held_since_), out.value(closing0_);
+    out.value(load_start_), out.value(transit_), out.value(consolidation_limit_), out.value(window_start_), out.value(closing0_);
+    out.value<std::int64_t>(window_steps_);
+    for (const auto& pair : window_sum_) out.value(pair[0]), out.value(pair[1]);
     for (real s : separation0_) out.value(s);
     out.value<std::int64_t>(broken_at_load_start_);
     out.value(axial_stress_), out.value(lateral_stress_);
@@ -516,8 +534,11 @@ void LabTest<D>::load(CheckpointReader& in, const World<D>& world) {
             in.value(w);
             if (w < 0 || w >= walls) in.fail("confined test: a lateral wall does not match the scenario");
         }
-    real load_start, transit, limit, held_since, closing0;
-    in.value(load_start), in.value(transit), in.value(limit), in.value(held_since), in.value(closing0);
+    real load_start, transit, limit, window_start, closing0;
+    in.value(load_start), in.value(transit), in.value(limit), in.value(window_start), in.value(closing0);
+    const long window_steps = long(in.value<std::int64_t>());
+    std::array<std::array<real, 2>, D> window_sum{};
+    for (auto& pair : window_sum) in.value(pair[0]), in.value(pair[1]);
     std::array<real, D> separation0{};
     for (real& s : separation0) in.value(s);
     const long broken_at_load_start = long(in.value<std::int64_t>());
@@ -525,14 +546,17 @@ void LabTest<D>::load(CheckpointReader& in, const World<D>& world) {
     in.value(axial_stress), in.value(lateral_stress);
     auto lateral_curve = in.array<real>("lateral stress", curve_.size());
     auto lateral_error = in.array<real>("lateral stress error", curve_.size());
-    for (real v : {load_start, held_since, closing0, axial_stress, lateral_stress}) in.check(v, "lab_test.confined_state", nullptr, -1, R::finite(""));
+    for (real v : {load_start, window_start, closing0, axial_stress, lateral_stress}) in.check(v, "lab_test.confined_state", nullptr, -1, R::finite(""));
+    for (const auto& pair : window_sum) in.check_each(std::vector<real>(pair.begin(), pair.end()), "lab_test.window_sum", "wall", R::finite("Pa"));
+    if (window_steps < 0) in.refuse("lab_test.window_steps", nullptr, -1, fmt::format("{} is below 0", window_steps));
     for (real v : {transit, limit}) in.check(v, "lab_test.consolidation_time", nullptr, -1, R::non_negative("s"));
     for (real v : separation0) in.check(v, "lab_test.wall_separation", nullptr, -1, R::Range{0, kMaxMagnitude, "m", true});
     if (broken_at_load_start < 0) in.refuse("lab_test.broken_at_load_start", nullptr, -1, fmt::format("{} is below 0", broken_at_load_start));
     in.check_each(lateral_curve, "lab_test.lateral_stress", "point", R::finite("Pa"));
     in.check_each(lateral_error, "lab_test.lateral_stress_error", "point", R::finite("Pa"));
     walls_ = confined_walls;
-    load_start_ = load_start, transit_ = transit, consolidation_limit_ = limit, held_since_ = held_since, closing0_ = closing0;
+    load_start_ = load_start, transit_ = transit, consolidation_limit_ = limit, closing0_ = closing0;
+    window_start_ = window_start, window_steps_ = window_steps, window_sum_ = window_sum;
     separation0_ = separation0, broken_at_load_start_ = broken_at_load_start;
     axial_stress_ = axial_stress, lateral_stress_ = lateral_stress;
     lateral_curve_ = std::move(lateral_curve), lateral_error_ = std::move(lateral_error);

@@ -38,11 +38,13 @@ struct LabTestSpec {
 
 /// The servo of a wall held at a target stress (PFC's practice): it moves along its inward normal at
 /// v = G (sigma_target - sigma), with the gain G = alpha A / (k_w N_c dt) that would close the fraction alpha of
-/// the stress error in one step (A: the wall's area, k_w N_c: the stiffness of its N_c touching contacts), and
-/// |v| at most v_max. A wall touching nothing counts N_c = 1.
+/// the stress error in one step (A: the wall's area, k_w N_c: the stiffness of its N_c touching contacts), capped
+/// at v_in inward (pushing the specimen) and v_out outward (following its expansion). A wall touching nothing
+/// counts N_c = 1.
 struct StressServo {
     real alpha = 0.5;
-    real max_speed = 0;  ///< v_max [m/s]
+    real max_inward_speed = 0;   ///< v_in [m/s]
+    real max_outward_speed = 0;  ///< v_out [m/s]
     /// The inward speed [m/s] of a wall of `area` [m^2] (2D: per metre of thickness) whose `contacts` touching
     /// contacts of stiffness `stiffness` carry `stress` [Pa], for the target `target` [Pa], at the time step dt.
     real speed(real target, real stress, real area, real stiffness, long contacts, real dt) const;
@@ -93,7 +95,7 @@ private:
     real wall_area(const World<D>& world, int k) const;
     real wall_stress(const World<D>& world, int k, int side) const;
     void servo_walls(World<D>& world, bool platens) const;
-    void measure_consolidation(const World<D>& world, real lateral_error);
+    void measure_consolidation(const World<D>& world);
     LabTestSpec spec_;
     int axis_ = D - 1;  ///< loading axis: y in 2D, z in 3D
     Index bottom_ = -1, top_ = -1;  ///< platen walls (compression, Brazilian)
@@ -116,7 +118,9 @@ private:
     real load_start_ = 0;         ///< time the axial loading began, after the consolidation [s]; < 0 while consolidating
     real transit_ = 0;            ///< P-wave transit time along the axis [s]
     real consolidation_limit_ = 0;  ///< the consolidation must hold sigma_3 within this time [s]
-    real held_since_ = -1;        ///< time since which every wall holds sigma_3 within the tolerance [s]; < 0: not now
+    real window_start_ = 0;       ///< consolidation: the start of the present averaging window [s]
+    long window_steps_ = 0;       ///< its steps so far
+    std::array<std::array<real, 2>, D> window_sum_{};  ///< per wall: the sum of its stresses over the window [Pa]
     real closing0_ = 0;           ///< platen closing at the start of the axial loading [m]
     std::array<real, D> separation0_{};  ///< wall separations at the start of the axial loading [m]
     long broken_at_load_start_ = 0;

@@ -95,3 +95,12 @@ add_test(NAME cli.stop_after_steps
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rockdem> -DSCENARIO=${PROJECT_SOURCE_DIR}/examples/bond_tension.toml
                  -DOUT=${_cli_out}/stop_after_steps -P ${_cli_dir}/check_stop_after_steps.cmake)
 set_tests_properties(cli.stop_after_steps PROPERTIES LABELS cli TIMEOUT 60)
+
+# `rockdem strength-envelope`: a small biaxial envelope (two confinements) with its fits and plot; a negative
+# confinement, a single one and an unconfined scenario are refused (exit code 2).
+foreach(_mode run negative single unconfined)
+  add_test(NAME cli.strength_envelope_${_mode}
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rockdem> -DOUT=${_cli_out}/strength_envelope_${_mode} -DMODE=${_mode}
+                   -P ${_cli_dir}/check_strength_envelope.cmake)
+  set_tests_properties(cli.strength_envelope_${_mode} PROPERTIES LABELS cli TIMEOUT 300)
+endforeach()

@@ -165,6 +165,15 @@ TEST(Checkpoint, Compression3DRestartedIsBitwiseIdentical) {
     straight_against_restarted<3>(kCompression3D, 250, "comp3d");
 }
 
+// The triaxial test's servo state (the walls' phase, the consolidated reference, the lateral curve) is saved and
+// restored; the checkpoint falls in the axial loading, after the consolidation.
+TEST(Checkpoint, Triaxial3DRestartedIsBitwiseIdentical) {
+    std::string text = kCompression3D;
+    const std::string type = "type = \"compression\"\n";
+    text.replace(text.find(type), type.size(), "type = \"triaxial\"\nconfining_pressure = 2e5\n");
+    straight_against_restarted<3>(text, 400, "triax3d");
+}
+
 /// The run loop: a run with checkpoints, then a restart from its last checkpoint into the same folder
 /// (history.csv has rows after the checkpoint: they are replaced) and into a new folder.
 TEST(Checkpoint, RunScenarioRestartWritesTheSameOutputs) {
