@@ -163,8 +163,8 @@ void LabTest<D>::setup(World<D>& world) {
     // a quarter on the 145-disc specimen of docs/confined_tests.md).
     servo_.max_inward_speed = spec_.loading_speed;
     servo_.max_outward_speed = 100 * spec_.loading_speed;
-    // Consolidation: the walls travel about sigma_3 / E* of the specimen's size at up to v_in; it must
-    // settle within 100 transit times more than ten times that.
+    // Consolidation: the walls travel about sigma_3 / E* of the specimen's size at up to v_in; expected within
+    // that time plus 10 transit times, it must settle within ten times as long (consolidation_limit_).
     real size = 0;
     for (int k = 0; k < D; ++k) size = std::max(size, b.hi[k] - b.lo[k]);
     consolidation_limit_ = 100 * transit_ + 10 * (sigma3 / stiffness_modulus) * size / servo_.max_inward_speed;
@@ -256,7 +256,7 @@ template <int D>
 StepEstimate LabTest<D>::expected_steps(const World<D>& world) const {
     // The strain target at full speed; the ramp counts half (the speed rises linearly over it).
     const real loading = 0.5 * ramp_ + spec_.max_strain * length0_ / (2 * spec_.loading_speed);
-    const real time = confined() ? consolidation_limit_ + loading : loading;
+    const real time = confined() ? 0.1 * consolidation_limit_ + loading : loading;  // the expected consolidation
     return {time / world.time_step(), std::string("scenario.max_strain, scenario.loading_speed, ") +
                                           (spec_.ramp_time > 0 ? "scenario.ramp_time, " : "") +
                                           (confined() ? "scenario.confining_pressure, " : "") + "simulation.time_step"};
