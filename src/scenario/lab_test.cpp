@@ -23,7 +23,8 @@ real mean_displacement(const ParticleStore<D>& p, const std::vector<Index>& grou
     return s / real(group.size());
 }
 
-/// The confined test's consolidation: every wall within this fraction of sigma_3, for one P-wave transit time.
+/// The confined test's consolidation ends when every wall's stress, averaged over one P-wave transit time, lies
+/// within this fraction of sigma_3.
 constexpr real kConsolidationTolerance = 0.01;
 
 }  // namespace
@@ -567,7 +568,8 @@ void LabTest<D>::write_files(const World<D>& world, const std::string& dir) cons
     std::vector<double> strain, stress;
     for (const auto& p : curve_) strain.push_back(p.axial_strain), stress.push_back(p.stress);
     const CurveReading r = reading();
-    write_lab_test_pictures<D>(dir, world, type(), strain, stress, spec_.kind == LabTestKind::Brazilian ? 0.0 : r.youngs_modulus);
+    write_lab_test_pictures<D>(dir, world, type(), strain, stress, spec_.kind == LabTestKind::Brazilian ? 0.0 : r.youngs_modulus,
+                               confined() ? "sigma_1 - sigma_3 [MPa]" : "stress [MPa]");
 }
 
 template class LabTest<2>;

@@ -21,7 +21,8 @@ std::vector<double> thin(const std::vector<double>& v, std::size_t max_points) {
 
 template <int D>
 void write_lab_test_pictures(const std::string& dir, const World<D>& world, const std::string& test_name,
-                             const std::vector<double>& strain, const std::vector<double>& stress, double youngs_modulus) {
+                             const std::vector<double>& strain, const std::vector<double>& stress, double youngs_modulus,
+                             const std::string& stress_label) {
     write_particle_snapshot<D>(dir + "/failure_mode.png", world, Colouring::IntactBondFraction,
                                fmt::format("{} test: failure mode (particles with broken bonds in colour)", test_name));
     CurveSeries curve{"simulated", thin(strain, 4000), thin(stress, 4000)};
@@ -33,7 +34,7 @@ void write_lab_test_pictures(const std::string& dir, const World<D>& world, cons
         CurveSeries line{fmt::format("E = {:.3g} GPa (E_t50)", youngs_modulus / 1e9), {0.0, peak / youngs_modulus}, {0.0, peak / 1e6}};
         series.push_back(line);
     }
-    write_curve_plot(dir + "/stress_strain.png", series, "axial strain [-]", "stress [MPa]",
+    write_curve_plot(dir + "/stress_strain.png", series, "axial strain [-]", stress_label,
                      fmt::format("{} test: stress-strain curve", test_name));
 }
 
@@ -118,9 +119,9 @@ void write_wear_picture(const std::string& dir, const World<D>& world, const Too
 template void write_wear_picture<2>(const std::string&, const World<2>&, const ToolWear<2>&);
 template void write_wear_picture<3>(const std::string&, const World<3>&, const ToolWear<3>&);
 template void write_lab_test_pictures<2>(const std::string&, const World<2>&, const std::string&, const std::vector<double>&,
-                                         const std::vector<double>&, double);
+                                         const std::vector<double>&, double, const std::string&);
 template void write_lab_test_pictures<3>(const std::string&, const World<3>&, const std::string&, const std::vector<double>&,
-                                         const std::vector<double>&, double);
+                                         const std::vector<double>&, double, const std::string&);
 template void write_cutting_pictures<2>(const std::string&, const World<2>&, const std::vector<double>&, const std::vector<double>&,
                                         const std::vector<double>&, double, double, double);
 template void write_cutting_pictures<3>(const std::string&, const World<3>&, const std::vector<double>&, const std::vector<double>&,

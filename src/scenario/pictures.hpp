@@ -11,10 +11,11 @@
 
 namespace rockdem {
 
-/// failure_mode.png and stress_strain.png of a laboratory test.
+/// failure_mode.png and stress_strain.png of a laboratory test (its stress axis labelled `stress_label`).
 template <int D>
 void write_lab_test_pictures(const std::string& dir, const World<D>& world, const std::string& test_name,
-                             const std::vector<double>& strain, const std::vector<double>& stress, double youngs_modulus);
+                             const std::vector<double>& strain, const std::vector<double>& stress, double youngs_modulus,
+                             const std::string& stress_label = "stress [MPa]");
 
 /// force_history.png (cutting and normal force against time, with Evans and Nishimatsu as dashed lines)
 /// and failure_mode.png (particles by fragment, the tool drawn).
