@@ -1,7 +1,6 @@
-// Confined compression, biaxial (2D) and triaxial (3D): the servo-controlled lateral walls hold sigma_3 during
-// the loading; an elastic specimen (bonds that cannot break) loaded at constant lateral stress has the axial
-// modulus of the unconfined test (linear elasticity: d sigma_1 = E d eps_1 when sigma_3 stays constant); the
-// paper's rock is stronger under confinement; 1 and 2 threads give the same bits.
+// Confined compression, biaxial (2D) and triaxial (3D): on regular lattices, whose elastic solution is exact, the
+// servo-controlled lateral walls hold sigma_3 in every step and d sigma_1 = E d eps_1 at constant sigma_3; the
+// paper's rock is stronger under confinement; the test is quasi-static; 1 and 2 threads give the same bits.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -20,27 +19,11 @@
 namespace rockdem {
 namespace {
 
-// The paper's rock (section 6) on a 30 x 30 mm specimen of 145 discs (2D), or the 3D calibration start's
-// spheres on a 15 mm cube (about 240 spheres).
-std::string confined_scenario(int dimension, const std::string& type) {
-    const std::string rock_3d = R"(
-[[materials]]
-name = "rock"
-density = 2650.0
-translational_damping = 0.2
-rotational_damping = 0.2
-
-[[interactions]]
-materials = ["rock", "rock"]
-normal_stiffness = 5e7
-shear_stiffness = 5e7
-friction_coefficient = 0.839
-bond_tensile_strength = 100.0
-bond_shear_strength = 1000.0
-)";
+// The paper's rock (section 6) on a 30 x 30 mm specimen of 145 discs.
+std::string confined_scenario(const std::string& type) {
     return fmt::format(R"(
 [simulation]
-dimension = {}
+dimension = 2
 time_step = "auto"
 output_interval = 1000
 threads = 1
@@ -53,17 +36,17 @@ type = "{}"
 [specimen]
 material = "rock"
 shape = "box"
+size = [0.03, 0.03]
+count = 145
 radius_min = 0.001
 radius_max = 0.0015
 seed = 1
-{}
 )",
-                       dimension, type, dimension == 2 ? std::string(paper_rock_toml()) : rock_3d,
-                       dimension == 2 ? "size = [0.03, 0.03]\ncount = 145" : "size = [0.015, 0.015, 0.015]\nsolid_fraction = 0.6");
+                       type, paper_rock_toml());
 }
 
-nlohmann::json run(int dimension, const std::string& type, std::vector<std::string> overrides, const std::string& name) {
-    Scenario sc = read_scenario(confined_scenario(dimension, type), name + ".toml", overrides);
+nlohmann::json run(const std::vector<std::string>& overrides, const std::string& name) {
+    Scenario sc = read_scenario(confined_scenario("biaxial"), name + ".toml", overrides);
     RunOptions opt;
     opt.out_dir = (std::filesystem::path(testing::TempDir()) / ("rockdem_confined_" + name)).string();
     opt.quiet = true;
@@ -138,8 +121,8 @@ TEST(ConfinedTest, BiaxialSquareLatticeHoldsSigma3AndHasItsExactModulus) { expec
 TEST(ConfinedTest, TriaxialCubicLatticeHoldsSigma3AndHasItsExactModulus) { expect_lattice_response<3>(2e7, 5); }
 
 TEST(ConfinedTest, PaperRockIsStrongerUnderConfinement) {
-    const nlohmann::json free = run(2, "biaxial", {"scenario.confining_pressure=0"}, "peak_0")["results"];
-    const nlohmann::json confined = run(2, "biaxial", {"scenario.confining_pressure=20e6"}, "peak_20")["results"];
+    const nlohmann::json free = run({"scenario.confining_pressure=0"}, "peak_0")["results"];
+    const nlohmann::json confined = run({"scenario.confining_pressure=20e6"}, "peak_20")["results"];
     ASSERT_GT(free["bonds_broken"].get<long>(), 0);
     ASSERT_GT(confined["bonds_broken"].get<long>(), 0);
     // Mohr-Coulomb's slope q = d sigma_1 / d sigma_3 = (1 + sin phi)/(1 - sin phi): above 1.5 (phi > 11.5 deg)
@@ -151,11 +134,27 @@ TEST(ConfinedTest, PaperRockIsStrongerUnderConfinement) {
     EXPECT_LT(confined["lateral_stress_mean_relative_error"].get<double>(), 0.02);
 }
 
+// A11, as for the unconfined test (test_quasi_static.cpp): at sigma_3 = 10 MPa half the platen speed changes the
+// peak and E by less than 3% (measured -0.2% and +0.05%), and the platens agree within 2% at half the peak.
+TEST(ConfinedTest, HalvingThePlatenSpeedChangesThePeakByLessThanThreePercent) {
+    const nlohmann::json fast = run({"scenario.confining_pressure=10e6"}, "speed_default")["results"];
+    const nlohmann::json slow =
+        run({"scenario.confining_pressure=10e6", "scenario.loading_speed=0.025"}, "speed_half")["results"];
+    EXPECT_NEAR(slow["peak_stress"].get<double>() / fast["peak_stress"].get<double>(), 1.0, 0.03);
+    EXPECT_NEAR(slow["youngs_modulus"].get<double>() / fast["youngs_modulus"].get<double>(), 1.0, 0.03);
+    EXPECT_LT(fast["platen_force_mismatch_at_half_peak"].get<double>(), 0.02);
+}
+
+// On 636 discs (60 x 60 mm), whose ~1,400 bonds are above the size at which the pair loops go parallel
+// (kMinParallelItems), through the consolidation and the first breaks (8,000 steps at 0.2 m/s).
 TEST(ConfinedTest, OneAndTwoThreadsGiveTheSameBits) {
-    const nlohmann::json one = run(2, "biaxial", {"scenario.confining_pressure=5e6", "scenario.max_strain=5e-3"}, "threads_1");
-    const nlohmann::json two =
-        run(2, "biaxial", {"scenario.confining_pressure=5e6", "scenario.max_strain=5e-3", "simulation.threads=2"}, "threads_2");
-    ASSERT_GT(one["bonds_broken"].get<long>(), 0);
+    const std::vector<std::string> set = {"specimen.size=[0.06,0.06]", "specimen.count=636", "scenario.confining_pressure=5e6",
+                                          "scenario.max_strain=8e-3", "scenario.loading_speed=0.2"};
+    std::vector<std::string> two_threads = set;
+    two_threads.push_back("simulation.threads=2");
+    const nlohmann::json one = run(set, "threads_1");
+    const nlohmann::json two = run(two_threads, "threads_2");
+    ASSERT_GT(one["bonds_broken"].get<long>(), 10);  // measured 20
     EXPECT_EQ(one["results"].dump(), two["results"].dump());
     const auto dir = std::filesystem::path(testing::TempDir());
     for (const char* file : {"history.csv", "particles.csv", "broken_bonds.csv"})
