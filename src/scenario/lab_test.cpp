@@ -323,7 +323,10 @@ void LabTest<D>::after_step(const World<D>& world) {
         // Strains from the consolidated state; the curve's stress is the deviatoric stress q = sigma_1 - sigma_3.
         const real closing = world.walls[std::size_t(bottom_)].displacement[axis_] - world.walls[std::size_t(top_)].displacement[axis_];
         pt.axial_strain = (closing - closing0_) / separation0_[std::size_t(axis_)];
-        pt.lateral_strain = (separation(world, 0) - separation0_[0]) / separation0_[0];
+        // The x walls' separation; with no confinement the walls only follow the particles that touch them (a
+        // loose corner particle pushes one out), so the side particles give it, as in the unconfined test.
+        pt.lateral_strain = spec_.confining_pressure > 0 ? (separation(world, 0) - separation0_[0]) / separation0_[0]
+                                                         : (mean_displacement(p, right_side_, 0) - mean_displacement(p, left_side_, 0)) / width0_;
         pt.stress = axial_stress_ - spec_.confining_pressure;
         lateral_curve_.push_back(lateral_stress_), lateral_error_.push_back(error);
     } else if (spec_.kind == LabTestKind::Brazilian) {
@@ -406,7 +409,8 @@ nlohmann::json LabTest<D>::results(const World<D>& world) const {
         j["youngs_modulus_method"] =
             "least-squares slope of sigma_1 - sigma_3 against the axial strain between 40% and 60% of its peak (E_t50)";
         j["poisson_ratio"] = r.poisson_ratio;
-        j["poisson_ratio_method"] = "slope of the lateral walls' separation (x) against the axial strain on the same window";
+        j["poisson_ratio_method"] = sigma3 > 0 ? "slope of the lateral walls' separation (x) against the axial strain on the same window"
+                                               : "slope of lateral expansion (the side particles, as unconfined) against axial strain on the same window";
         j["consolidation_time"] = load_start_;
         if (!lateral_curve_.empty() && r.peak_index < lateral_curve_.size()) {
             // The servo's hold from the start of the loading to the peak: the largest error of a lateral wall in

@@ -50,8 +50,6 @@ std::unique_ptr<Experiment<D>> read_confined_test(TableReader& s, Index rock_mat
                               : "\"biaxial\" is the 2D confined test: use \"triaxial\" in 3D (or simulation.dimension = 2)");
     if (s.has("cross_section"))
         s.fail("cross_section", "the triaxial test's stresses use the present areas between its walls (allowed here: none)");
-    if (s.has("side_band"))
-        s.fail("side_band", "the confined test's lateral strain is the lateral walls' separation (allowed here: none)");
     LabTestSpec spec = read_lab_test_spec<D>(s, rock_material, LabTestKind::ConfinedCompression);
     spec.confining_pressure = s.number("confining_pressure", non_negative("Pa"), 0.0);
     return std::make_unique<LabTest<D>>(spec);
