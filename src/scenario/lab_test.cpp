@@ -158,10 +158,10 @@ void LabTest<D>::setup(World<D>& world) {
     }
     wall_stiffness_ = c.normal_stiffness;
     // A wall pushes the specimen no faster than the platens do (a faster wall, from a gap or after a burst of
-    // breaks, strikes it with a stress of about rho c v and breaks bonds); it retreats at up to 100 times that,
-    // still far below the wave speed, to follow a cracked specimen's dilatancy (its lateral strain rate can
-    // exceed the axial one: at 10 times the platen speed the walls fell behind at the peak and sigma_3 rose by
-    // a quarter on the 145-disc specimen of docs/confined_tests.md).
+    // breaks, strikes it with a stress of about rho c v: 36 MPa at 5 m/s on the paper's rock); it retreats at up
+    // to 100 times that, still far below the wave speed, to follow a cracked specimen's dilatancy (its lateral
+    // strain rate can exceed the axial one: at 10 times the platen speed the walls fell behind near the peak and
+    // the lateral stress reached 24-25 MPa for sigma_3 = 20 MPa on the 145-disc specimen of docs/confined_tests.md).
     servo_.max_inward_speed = spec_.loading_speed;
     servo_.max_outward_speed = 100 * spec_.loading_speed;
     // Consolidation: the walls travel about sigma_3 / E* of the specimen's size at up to v_in; expected within
