@@ -66,8 +66,8 @@ shear_stiffness = 1e7
 friction_coefficient = 0.5
 bond_normal_stiffness = 6e12
 bond_shear_stiffness = 3e12
-bond_tensile_strength = 7e5
-bond_cohesion = 1.6e6
+bond_tensile_strength = 2e7
+bond_cohesion = 4e7
 bond_friction_angle = 20
 moment_contribution = 1.0
 )";

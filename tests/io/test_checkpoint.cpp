@@ -169,7 +169,7 @@ TEST(Checkpoint, Compression3DRestartedIsBitwiseIdentical) {
 TEST(Checkpoint, ParallelBondCompression3DRestartedIsBitwiseIdentical) {
     std::string text = kCompression3D.substr(0, kCompression3D.find("normal_stiffness = 2e7"));
     text += "model = \"parallel_bond\"\nnormal_stiffness = 2e7\nshear_stiffness = 1e7\nfriction_coefficient = 0.5\n"
-            "bond_normal_stiffness = 6e12\nbond_shear_stiffness = 3e12\nbond_tensile_strength = 7e5\nbond_cohesion = 1.6e6\n";
+            "bond_normal_stiffness = 6e12\nbond_shear_stiffness = 3e12\nbond_tensile_strength = 2e7\nbond_cohesion = 4e7\n";
     straight_against_restarted<3>(text, 250, "pbond3d");
 }
 
@@ -354,8 +354,12 @@ TEST_F(CheckpointFiles, CorruptBytesAreInputErrors) {
     wrong_magic[0] = 'X';
     EXPECT_NE(load(wrong_magic).find("not a rockdem checkpoint"), std::string::npos);
     std::string wrong_version = good_;
-    wrong_version[12] = 9;
+    wrong_version[12] = 10;
     EXPECT_NE(load(wrong_version).find("version"), std::string::npos);
+    // A checkpoint of format 8 (before the contact lists were saved field by field) is refused with that reason.
+    wrong_version[12] = 8;
+    EXPECT_NE(load(wrong_version).find("format version 8; this rockdem reads version 9 (version 9 names each contact field"),
+              std::string::npos);
 }
 
 /// Nonsense that passes the checksum: every mutation is refused or loads; none crashes (ASan, UBSan).
