@@ -20,6 +20,7 @@ add_executable(rockdem_tests
   engine/test_simd_lanes.cpp          # the 3D pair loop in SIMD lanes gives the scalar bits
   engine/test_contact_models.cpp      # a parallel-bond specimen: 1 vs 2 threads, never in the brittle lanes
   engine/test_confining_pressure.cpp  # the confining pressure on the exposed surface
+  engine/test_parallel_bond_engine.cpp  # the parallel bond in the engine: period, cantilever, energy, threads, kernel
   contact/test_bond_breakage.cpp      # P8, P9
   contact/test_contact_law.cpp
   model/test_contact_list.cpp         # the contact list's fields declared once: resize, copy, swap, groups
