@@ -42,18 +42,42 @@ GAP_TOL = 1e-5           # m: bond every pair with a gap <= this (rockdem's defa
 SKIN = 1e-4              # m: Verlet skin for the peers
 WARMUP = 20              # peers: untimed steps before the timed ones (rockdem: its first step)
 
+# The moment-carrying bond, like for like (rockdem-pbond: the parallel bond of Potyondy & Cundall 2004;
+# esys-rotbond: ESyS's RotBond with its bending and torsion springs on). A bond of radius
+# Rb = lambda min(r_i, r_j), lambda = 1; ESyS takes one set of spring constants for every bond, so it gets
+# those of Rb = 7/6 mm, the mean of min(r_i, r_j) for radii uniform in [1, 1.5] mm. Its normal and shear
+# springs k_b A equal the common case's kn at that radius, its bending and twisting springs are k_b I and
+# k_b J; its strengths are the common case's bond strength over A (tension and cohesion; friction angle 0)
+# and the moments that reach them alone (beta = 1): M_b = strength I / (A Rb), M_t = strength J / (A Rb).
+# 2D per m of thickness: A = 2 Rb, I = 2/3 Rb^3; 3D: A = pi Rb^2, I = pi Rb^4 / 4; J = 2 I (in 2D nothing
+# twists: J only gives ESyS's torsion spring a value).
+BOND_RADIUS = 7.0 / 6.0 * 1e-3   # m
+
+
+def bond_section(dim, rb=BOND_RADIUS):
+    """(A, I, J) of a bond of radius rb: 2D per m of thickness (m, m^3, m^3), 3D (m^2, m^4, m^4)."""
+    area, inertia = (2.0 * rb, 2.0 / 3.0 * rb ** 3) if dim == 2 else (math.pi * rb ** 2, math.pi * rb ** 4 / 4.0)
+    return area, inertia, 2.0 * inertia
+
+
 # name: (dimension, cell, tiles, steps, quick steps, codes that can run it)
 CASES = {
-    "A2k":  (2, "cell2d", (1, 1), 10000, 1000, ["rockdem", "esys", "lammps"]),
-    "A96k": (2, "cell2d", (7, 7), 500, 50, ["rockdem", "esys", "lammps"]),
-    "B49k": (3, "cell3d", (2, 2, 2), 500, 50, ["rockdem", "esys", "yade", "lammps", "liggghts"]),
+    "A2k":  (2, "cell2d", (1, 1), 10000, 1000, ["rockdem", "rockdem-pbond", "esys", "esys-rotbond", "lammps"]),
+    "A96k": (2, "cell2d", (7, 7), 500, 50, ["rockdem", "rockdem-pbond", "esys", "esys-rotbond", "lammps"]),
+    "B49k": (3, "cell3d", (2, 2, 2), 500, 50,
+             ["rockdem", "rockdem-pbond", "esys", "esys-rotbond", "yade", "lammps", "liggghts"]),
     "M1":   (3, "cell3d", (6, 6, 5), 1000, 20, ["rockdem"]),
 }
 # What a peer runs instead of a case it cannot run (no 2D: the nearest is the 3D case).
 NEAREST = {"yade": {"A2k": "B49k", "A96k": "B49k"}, "liggghts": {"A2k": "B49k", "A96k": "B49k"}}
 CODES = ["rockdem", "esys", "yade", "lammps", "liggghts"]
+MOMENT_CODES = ["rockdem-pbond", "esys-rotbond"]   # run only when named in --codes
 ALL_CODES_NOTE = {
     "esys": "bonded: RotBond (kn=ks, break by force) + RotFriction + local damping 0.1 + 2 moving planar walls",
+    "esys-rotbond": "bonded: RotBond with bending and torsion springs (kn=ks, kb, kt; break by force and moment) "
+                    "+ RotFriction + local damping 0.1 + 2 moving planar walls",
+    "rockdem-pbond": "bonded: parallel bond (PC2004; k_b A = kn, bending and twist) + linear contact springs + "
+                     "friction + damping 0.1 + 2 moving planes",
     "yade": "bonded: CohFrictMat fragile (kn=ks, no moments) + NewtonIntegrator damping 0.1 + 2 moving boxes",
     "lammps": "UNBONDED gran/hooke/history (no BPM in the Debian build) + wall/gran/region moving planes",
     "liggghts": "UNBONDED gran hooke/stiffness + tangential history (no bonds in PUBLIC) + 2 moving STL meshes",
@@ -232,7 +256,26 @@ def load_case(work, name):
     return meta
 
 
-def rockdem_input(work, name, meta, steps):
+def rock_bond_keys(dim, parallel_bond):
+    """The rock pair's bond keys: the paper's bond (Eq. 13-14: strengths in N, 2D N/m), or the parallel bond
+    above (model = "parallel_bond", in parallel with the linear contact springs kn = ks)."""
+    kn = KN_2D if dim == 2 else KN_3D
+    bond = BOND_2D if dim == 2 else BOND_3D
+    if not parallel_bond:
+        return f"bond_tensile_strength = {bond!r}\nbond_shear_strength = {bond!r}"
+    area, _, _ = bond_section(dim)
+    return "\n".join([
+        'model = "parallel_bond"',
+        "radius_multiplier = 1.0",
+        f"bond_normal_stiffness = {kn / area!r}      # Pa/m: k_b A = kn at Rb = 7/6 mm",
+        f"bond_shear_stiffness = {kn / area!r}",
+        f"bond_tensile_strength = {bond / area!r}      # Pa: the common bond strength over A",
+        f"bond_cohesion = {bond / area!r}",
+        "bond_friction_angle = 0.0",
+        "moment_contribution = 1.0"])
+
+
+def rockdem_input(work, name, meta, steps, parallel_bond=False):
     dim = meta["dimension"]
     lo, hi = meta["lo"], meta["hi"]
     ax = dim - 1  # platens along y (2D) / z (3D)
@@ -246,11 +289,10 @@ def rockdem_input(work, name, meta, steps):
     nlo[ax], nhi[ax] = 1.0, -1.0
     vlo[ax], vhi[ax] = PLATEN_SPEED, -PLATEN_SPEED
     kn = KN_2D if dim == 2 else KN_3D
-    bond = BOND_2D if dim == 2 else BOND_3D
     text = template("rockdem.toml", DIM=dim, STEPS=steps, DT=DT, DENSITY=DENSITY, DAMPING=DAMPING, KN=kn,
-                    FRICTION=FRICTION, BOND=bond, CSV=f"{name}.csv", GAP=GAP_TOL,
+                    FRICTION=FRICTION, BOND_KEYS=rock_bond_keys(dim, parallel_bond), CSV=f"{name}.csv", GAP=GAP_TOL,
                     PLO=vec(plo), PHI=vec(phi), NLO=vec(nlo), NHI=vec(nhi), VLO=vec(vlo), VHI=vec(vhi))
-    p = work / "specimens" / f"{name}_rockdem.toml"
+    p = work / "specimens" / f"{name}_rockdem{'_pbond' if parallel_bond else ''}.toml"
     p.write_text(text)
     return p
 
@@ -264,8 +306,9 @@ def read_bonds(work, name):
         return [tuple(map(int, line.split())) for line in f if line.strip()]
 
 
-def esys_input(work, name, meta, steps, workers):
-    """ESyS geo file in mm (particles + bonds, tag 0) and the driver script."""
+def esys_input(work, name, meta, steps, workers, moments=False):
+    """ESyS geo file in mm (particles + bonds, tag 0) and the driver script; moments: RotBond's bending and
+    torsion springs on (esys-rotbond), else off (esys)."""
     dim = meta["dimension"]
     d = work / "esys"
     d.mkdir(exist_ok=True)
@@ -296,17 +339,29 @@ def esys_input(work, name, meta, steps, workers):
         kn, brk = KN_2D * 1e-3, BOND_2D * 1e-3 * 1e3   # N/m; N -> kg mm/s^2
     else:
         kn, brk = KN_3D, BOND_3D * 1e3
+    # Bending and torsion: none (springs 0, break moments out of reach), or the like-for-like bond above:
+    # k_b I and k_b J (N m/rad, 2D x 1 mm), the break moments strength I/(A Rb), strength J/(A Rb) (N m);
+    # N m -> kg mm^2/s^2 is x 1e6, and brk is already in kg mm/s^2 (x 1e3), so brk x I/(A Rb) in mm.
+    kb, kt, brk_b, brk_t = 0.0, 0.0, 1e30, 1e30
+    if moments:
+        area, inertia, polar = bond_section(dim)
+        thickness = 1e-3 if dim == 2 else 1.0
+        k_bond = (KN_2D if dim == 2 else KN_3D) / area      # Pa/m
+        kb, kt = k_bond * inertia * thickness * 1e6, k_bond * polar * thickness * 1e6
+        brk_b, brk_t = brk * inertia / (area * BOND_RADIUS) * 1e3, brk * polar / (area * BOND_RADIUS) * 1e3
     ax = dim - 1
     margin = 5.0  # mm
     lo = [c * 1e3 - margin for c in meta["lo"]] + ([-margin] if dim == 2 else [])
     hi = [c * 1e3 + margin for c in meta["hi"]] + ([margin] if dim == 2 else [])
-    script = template("esys_run.py", GEO=geo.name, N=meta["N"], WORKERS=workers, DIM=dim, STEPS=steps,
-                      WARMUP=WARMUP, DT=DT, KN=kn, BRK=brk, MU=FRICTION, DAMPING=DAMPING,
+    stem = f"{name}_w{workers}{'_rotbond' if moments else ''}"
+    script = template("esys_run.py", GEO=geo.name, COUNT=f"{stem}_bonds_left.dat", N=meta["N"], WORKERS=workers, DIM=dim, STEPS=steps,
+                      WARMUP=WARMUP, DT=DT, KN=kn, BRK=brk, KB=kb, KT=kt, BRK_B=brk_b, BRK_T=brk_t,
+                      MU=FRICTION, DAMPING=DAMPING,
                       DENSITY=DENSITY * 1e-9 * (1.0 if dim == 3 else 1.0),
                       LO="Vec3(%r, %r, %r)" % tuple(lo), HI="Vec3(%r, %r, %r)" % tuple(hi),
                       WLO=repr(meta["lo"][ax] * 1e3), WHI=repr(meta["hi"][ax] * 1e3), AX=ax,
                       STEP_MOVE=repr(PLATEN_SPEED * 1e3 * DT), RMAX=1.5, SKIN=SKIN * 1e3)
-    p = d / f"{name}_w{workers}.py"
+    p = d / f"{stem}.py"
     p.write_text(script)
     return p
 
@@ -430,9 +485,9 @@ def max_rss_kib(text):
     return int(m.group(1)) if m else None
 
 
-def run_rockdem(work, rockdem, name, meta, steps, threads):
-    toml = rockdem_input(work, name, meta, steps)
-    out = work / "runs" / f"rockdem_{name}_t{threads}"
+def run_rockdem(work, rockdem, name, meta, steps, threads, parallel_bond=False):
+    toml = rockdem_input(work, name, meta, steps, parallel_bond)
+    out = work / "runs" / f"rockdem{'_pbond' if parallel_bond else ''}_{name}_t{threads}"
     cmd = ["/usr/bin/time", "-v", rockdem, "run", str(toml), "--out", str(out), "--quiet", "--threads", str(threads)]
     rc, text, wall = run_cmd(cmd, toml.parent, dict(OMP_ENV, OMP_NUM_THREADS=str(threads), OMP_PROC_BIND="false"))
     if rc != 0:
@@ -449,15 +504,19 @@ def run_rockdem(work, rockdem, name, meta, steps, threads):
             "process_s": wall, "note": note}
 
 
-def run_esys(work, name, meta, steps, ranks):
-    script = esys_input(work, name, meta, steps, ranks)
+def run_esys(work, name, meta, steps, ranks, moments=False):
+    script = esys_input(work, name, meta, steps, ranks, moments)
     cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(ranks + 1), "esysparticle", script.name]
     rc, text, wall = run_cmd(cmd, script.parent, ENV_MPI)
     m = re.search(r"ESYS_TIMED steps=(\d+) seconds=([0-9.eE+-]+)", text)
     if rc != 0 or not m:
         return {"error": text[-2000:]}
-    return {"seconds": float(m.group(2)), "steps": int(m.group(1)), "process_s": wall,
-            "note": f"{ranks} worker(s) + master = {ranks + 1} processes"}
+    note = f"{ranks} worker(s) + master = {ranks + 1} processes"
+    left = script.with_name(script.stem + "_bonds_left.dat")
+    if left.exists() and left.read_text().split():
+        note += f", bonds {meta['bonds']} at start, {float(left.read_text().split()[-1]):.0f} at the end"
+        left.unlink()
+    return {"seconds": float(m.group(2)), "steps": int(m.group(1)), "process_s": wall, "note": note}
 
 
 def run_lammps_like(work, name, meta, steps, ranks, code):
@@ -489,10 +548,10 @@ def run_yade(work, name, meta, steps, threads):
 
 
 def one_run(work, rockdem, code, name, meta, steps, threads):
-    if code == "rockdem":
-        return run_rockdem(work, rockdem, name, meta, steps, threads)
-    if code == "esys":
-        return run_esys(work, name, meta, steps, threads)
+    if code in ("rockdem", "rockdem-pbond"):
+        return run_rockdem(work, rockdem, name, meta, steps, threads, parallel_bond=code == "rockdem-pbond")
+    if code in ("esys", "esys-rotbond"):
+        return run_esys(work, name, meta, steps, threads, moments=code == "esys-rotbond")
     if code in ("lammps", "liggghts"):
         return run_lammps_like(work, name, meta, steps, threads, code)
     if code == "yade":
@@ -501,7 +560,8 @@ def one_run(work, rockdem, code, name, meta, steps, threads):
 
 
 def available(code):
-    exe = {"rockdem": None, "esys": "esysparticle", "yade": "yade", "lammps": "lmp", "liggghts": "liggghts"}[code]
+    exe = {"rockdem": None, "rockdem-pbond": None, "esys": "esysparticle", "esys-rotbond": "esysparticle",
+           "yade": "yade", "lammps": "lmp", "liggghts": "liggghts"}[code]
     return exe is None or shutil.which(exe) is not None
 
 
@@ -603,16 +663,17 @@ def mem_gib():
 
 def make_table(results, header, footer, quick, scale=1.0):
     """The short table (one line per code, case and thread count), then the details of each line."""
-    ref = {(r["run_case"], r["threads"]): r["rate"] for r in results
-           if r.get("code") == "rockdem" and r.get("rate")}
-    thr_name = {"esys": "{} worker(s) + master", "lammps": "{} MPI", "liggghts": "{} MPI",
-                "yade": "{} OpenMP", "rockdem": "{} OpenMP"}
+    def rates(code):
+        return {(r["run_case"], r["threads"]): r["rate"] for r in results if r.get("code") == code and r.get("rate")}
+    ref, ref_pbond = rates("rockdem"), rates("rockdem-pbond")
+    thr_name = {"esys": "{} worker(s) + master", "esys-rotbond": "{} worker(s) + master", "lammps": "{} MPI",
+                "liggghts": "{} MPI", "yade": "{} OpenMP", "rockdem": "{} OpenMP", "rockdem-pbond": "{} OpenMP"}
     short = [f"Machine: {header}; {footer}; steps x {scale:g}." +
              (" QUICK run (1 run each, fewer steps): not for quoting." if quick else ""),
              "",
              "| code | case | N | threads/ranks | steps timed | particle-steps/s (median) | rockdem / code | "
-             "rockdem peak RSS | load average (1 min) before -> after |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "rockdem-pbond / code | rockdem peak RSS | load average (1 min) before -> after |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     detail = ["", "| code | case | threads/ranks | runs | median s (min-max) | model | notes |", "|---|---|---|---|---|---|---|"]
     for r in results:
         code = r["code"]
@@ -623,13 +684,15 @@ def make_table(results, header, footer, quick, scale=1.0):
         load = r["load"].split(" -> ")
         load = f"{load[0].split()[0]} -> {load[1].split()[0]}" if len(load) == 2 else r["load"]
         if "rate" not in r:
-            short.append(f"| {code} | {case} | {r['N']:,} | {thr} | {r['steps']} | failed | | | {load} |")
+            short.append(f"| {code} | {case} | {r['N']:,} | {thr} | {r['steps']} | failed | | | | {load} |")
             detail.append(f"| {code} | {case} | {thr} | 0 | failed: {r.get('error', '')} | {ALL_CODES_NOTE[code]} | |")
             continue
-        rr = ref.get((r["run_case"], r["threads"]))
-        ratio = "1" if code == "rockdem" else (f"{rr / r['rate']:.2f}" if rr else "—")
-        rss = f"{r['rss_mib']:.0f} MiB" if code == "rockdem" and r.get("rss_mib") else ""
-        short.append(f"| {code} | {case} | {r['N']:,} | {thr} | {r['steps']} | {r['rate']:.3g} | {ratio} | {rss} | {load} |")
+        def ratio(reference):
+            rr = reference.get((r["run_case"], r["threads"]))
+            return f"{rr / r['rate']:.2f}" if rr else "—"
+        rss = f"{r['rss_mib']:.0f} MiB" if code.startswith("rockdem") and r.get("rss_mib") else ""
+        short.append(f"| {code} | {case} | {r['N']:,} | {thr} | {r['steps']} | {r['rate']:.3g} | {ratio(ref)} | "
+                     f"{ratio(ref_pbond)} | {rss} | {load} |")
         detail.append(f"| {code} | {case} | {thr} | {r['runs']} | {r['median_s']:.3f} ({r['min_s']:.3f}-{r['max_s']:.3f}) | "
                       f"{ALL_CODES_NOTE[code]} | {r.get('note', '')} |")
     return "\n".join(short + detail) + "\n"
@@ -642,7 +705,8 @@ def main():
     ap.add_argument("rockdem", nargs="?")
     ap.add_argument("--quick", action="store_true", help="1 run each, fewer steps (development)")
     ap.add_argument("--cases", help="comma-separated subset of " + ",".join(CASES))
-    ap.add_argument("--codes", help="comma-separated subset of " + ",".join(CODES))
+    ap.add_argument("--codes", help="comma-separated subset of " + ",".join(CODES + MOMENT_CODES) +
+                    f" (default {','.join(CODES)})")
     ap.add_argument("--runs", type=int, default=3, help="runs per configuration (median taken; default 3)")
     ap.add_argument("--runs-1m", type=int, default=3, help="at most this many runs of the 1M-sphere case")
     ap.add_argument("--omp-wait-policy", default="auto", choices=["auto", "passive", "active", "default"],

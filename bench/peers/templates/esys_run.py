@@ -29,15 +29,20 @@ sim.createWall(name="bottom", posn=Vec3(lo[0], lo[1], lo[2]), normal=along(1.0))
 sim.createWall(name="top", posn=Vec3(hi[0], hi[1], hi[2]), normal=along(-1.0))
 sim.createInteractionGroup(NRotElasticWallPrms(name="bottom_repel", wallName="bottom", normalK=@KN@))
 sim.createInteractionGroup(NRotElasticWallPrms(name="top_repel", wallName="top", normalK=@KN@))
-# Bonds: normal and shear springs kn = ks, no torsion/bending stiffness, break by force.
-sim.createInteractionGroup(RotBondPrms(name="bonds", normalK=@KN@, shearK=@KN@, torsionK=0.0, bendingK=0.0,
-                                       normalBrkForce=@BRK@, shearBrkForce=@BRK@, torsionBrkForce=1e30,
-                                       bendingBrkForce=1e30, tag=0, scaling=False))
+# Bonds: normal and shear springs kn = ks, torsion and bending springs (0 for the force-only bond), break by
+# force and moment (moments out of reach for the force-only bond).
+sim.createInteractionGroup(RotBondPrms(name="bonds", normalK=@KN@, shearK=@KN@, torsionK=@KT@, bendingK=@KB@,
+                                       normalBrkForce=@BRK@, shearBrkForce=@BRK@, torsionBrkForce=@BRK_T@,
+                                       bendingBrkForce=@BRK_B@, tag=0, scaling=False))
 sim.createInteractionGroup(RotFrictionPrms(name="friction", normalK=@KN@, dynamicMu=@MU@, staticMu=@MU@,
                                            shearK=@KN@, scaling=False))
 sim.createExclusion(interactionName1="bonds", interactionName2="friction")
 sim.createInteractionGroup(LocalDampingPrms(name="damping", viscosity=@DAMPING@))
 sim.createInteractionGroup(RotLocalDampingPrms(name="rotdamping", viscosity=@DAMPING@))
+# The bonds left after the last step (one sum; the timed steps write nothing).
+sim.createFieldSaver(InteractionScalarFieldSaverPrms(interactionName="bonds", fieldName="count", fileName="@COUNT@",
+                                                     fileFormat="SUM", beginTimeStep=WARMUP + STEPS,
+                                                     endTimeStep=WARMUP + STEPS, timeStepIncr=1))
 
 
 class Platens(Runnable):
