@@ -90,6 +90,13 @@ ALL_CODES_NOTE = {
 # futex wake-up per parallel region, so the default spin policy is faster. --omp-wait-policy auto (the
 # default) picks passive only when the 1-minute load average at the start is at least the core count.
 OMP_ENV = {}
+# --realtime: every timed run (rockdem and the peers alike) under `chrt --fifo 1`, the lowest real-time priority
+# (root), so that a machine loaded by other work times the codes as an idle one would. ESyS-Particle's master
+# and worker exchange messages every step, and each exchange with a descheduled partner waits for a time slice:
+# at a load average of 9 on the 2-core machine its A2k ran 26-90x slower (nice -n -10: the same), rockdem's
+# 1.8x; under chrt both ran as on the idle machine (ESyS A2k 2.59e6 particle-steps/s, PEERS.md's idle 2.61e6).
+# The kernel's real-time throttling (sched_rt_runtime_us) leaves 5% of each second to everything else.
+RUN_PREFIX = []
 ENV_MPI = {"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
            "OMPI_MCA_rmaps_base_oversubscribe": "1", "OMPI_MCA_btl_vader_single_copy_mechanism": "none"}
 
@@ -473,10 +480,12 @@ def yade_input(work, name, meta, steps):
 # Running
 # ---------------------------------------------------------------------------------------------------
 def run_cmd(cmd, cwd, env_extra=None, timeout=3600):
+    if RUN_PREFIX:
+        timeout = min(timeout, 600)  # a real-time run that hangs holds the cores until then
     env = dict(os.environ)
     env.update(env_extra or {})
     t0 = time.time()
-    p = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout)
+    p = subprocess.run(RUN_PREFIX + list(cmd), cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout)
     return p.returncode, p.stdout + "\n" + p.stderr, time.time() - t0
 
 
@@ -572,6 +581,7 @@ def cmd_run(work, rockdem, args):
     results = []
     header = (f"{os.cpu_count()} cores, {cpu_model()}, {mem_gib():.0f} GiB; OMP_WAIT_POLICY "
               f"{OMP_ENV.get('OMP_WAIT_POLICY', 'unset')} for rockdem and YADE; "
+              f"{' '.join(RUN_PREFIX) + ' for every timed run; ' if RUN_PREFIX else ''}"
               f"started {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, load average {loadavg()}")
     log("== " + header)
     plan = []  # (code, case run, [requested cases it stands for that the code cannot run])
@@ -709,6 +719,8 @@ def main():
                     f" (default {','.join(CODES)})")
     ap.add_argument("--runs", type=int, default=3, help="runs per configuration (median taken; default 3)")
     ap.add_argument("--runs-1m", type=int, default=3, help="at most this many runs of the 1M-sphere case")
+    ap.add_argument("--realtime", action="store_true",
+                    help="run every timed command under `chrt --fifo 1` (root; a machine loaded by other work)")
     ap.add_argument("--omp-wait-policy", default="auto", choices=["auto", "passive", "active", "default"],
                     help="OMP_WAIT_POLICY for rockdem and YADE (default auto: passive when the machine is loaded, "
                          "else unset; 'default': leave it unset)")
@@ -722,6 +734,7 @@ def main():
         policy = "passive" if os.getloadavg()[0] >= (os.cpu_count() or 1) else "default"
         print(f"== --omp-wait-policy auto: load {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores -> {policy}")
     OMP_ENV.clear()
+    RUN_PREFIX[:] = ["chrt", "--fifo", "1"] if args.realtime else []
     if policy != "default":
         OMP_ENV["OMP_WAIT_POLICY"] = policy
     if args.rockdem:
