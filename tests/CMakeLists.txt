@@ -18,9 +18,12 @@ add_executable(rockdem_tests
   engine/test_bond_pairs.cpp          # explicit bonds in one merge: the contact list of bonding one by one
   engine/test_renumbering.cpp         # space-filling-curve renumbering is a relabelling
   engine/test_simd_lanes.cpp          # the 3D pair loop in SIMD lanes gives the scalar bits
+  engine/test_contact_models.cpp      # a parallel-bond specimen: 1 vs 2 threads, never in the brittle lanes
   engine/test_confining_pressure.cpp  # the confining pressure on the exposed surface
   contact/test_bond_breakage.cpp      # P8, P9
   contact/test_contact_law.cpp
+  model/test_contact_list.cpp         # the contact list's fields declared once: resize, copy, swap, groups
+  contact/test_parallel_bond.cpp     # the parallel bond (PC2004), kernel by kernel: exact answers
   neighbour/test_cell_grid.cpp        # P16
   neighbour/test_space_filling_curve.cpp
   geometry/test_wall.cpp
@@ -31,12 +34,14 @@ add_executable(rockdem_tests
   io/test_input_limits.cpp
   analysis/test_analytical.cpp
   analysis/test_fragments.cpp
+  analysis/test_strength_envelope.cpp  # Mohr-Coulomb and Hoek-Brown fits: exact on synthetic points
   io/test_vtk_writer.cpp
   io/test_picture.cpp
   scenario/test_lab_test.cpp
   scenario/test_cutting.cpp
   scenario/test_cutting_wear.cpp
   scenario/test_quasi_static.cpp      # A11
+  scenario/test_confined.cpp          # biaxial and triaxial: the servo holds sigma_3, elastic response, envelope
   scenario/test_calibration.cpp
   scenario/test_calibrated_rocks.cpp  # the shipped calibrated rocks give their stated figures
   scenario/test_unstable_run.cpp

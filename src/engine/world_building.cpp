@@ -15,12 +15,8 @@ template <int D>
 Index World<D>::add_material(Material m) {
     if (find_material(m.name) >= 0) throw InputError("", "materials", "material '" + m.name + "' is defined twice");
     const Index old_count = Index(materials.size());
-    InteractionTable old = interactions;
     materials.push_back(std::move(m));
-    interactions.resize(Index(materials.size()));
-    for (Index a = 0; a < old_count; ++a)
-        for (Index b = 0; b < old_count; ++b)
-            if (old.get(a, b).defined) interactions.set(a, b, old.get(a, b));
+    interactions.add_material();
     return old_count;
 }
 
@@ -126,8 +122,11 @@ long World<D>::bond_touching_pairs(real gap_tolerance) {
     // The grid's pairs come sorted by (i, j), like the contact list: keep the bondable ones, in that order.
     std::size_t kept = 0;
     for (auto [a, b] : pairs) {
-        const ContactParams& p = interactions.get(particles.material[a], particles.material[b]);
-        if (!p.defined || (p.bond_tensile_strength <= 0 && p.bond_shear_strength <= 0)) continue;
+        const int pair = interactions.pair_index(particles.material[a], particles.material[b]);
+        if (!interactions.by_pair_index(pair).defined) continue;
+        bool bonds = false;  // the pair's model makes bonds (the brittle law: it has a bond strength)
+        interactions.with_model(pair, [&](auto model, const ContactParams& row, const auto& mp) { bonds = decltype(model)::bonds(row, mp); });
+        if (!bonds) continue;
         const real gap = norm(particles.position[b] - particles.position[a]) - particles.radius[a] - particles.radius[b];
         if (gap > gap_tolerance) continue;
         pairs[kept++] = {a, b};
@@ -159,8 +158,9 @@ long World<D>::bond_pairs(const std::vector<std::pair<Index, Index>>& sorted_pai
             merged.push_back_copy(contacts, k++);
             merged.state.back() |= kBonded | kFresh;
         } else {
-            merged.push_back(a, b, interactions.pair_index(particles.material[a], particles.material[b]));
-            merged.state.back() = kBonded | kFresh;
+            const int pair = interactions.pair_index(particles.material[a], particles.material[b]);
+            merged.push_back(a, b, pair, interactions.slot_state(pair));
+            merged.state.back() |= kBonded | kFresh;
         }
         merged.bond_length.back() = norm(particles.position[b] - particles.position[a]);
         merged.shear_displacement.back() = Tangential<D>{};

@@ -1,20 +1,22 @@
-// The elastic perfectly brittle bonded contact, Eqs. (12)-(14), and the compression-only Coulomb contact
-// that replaces it once the bond has broken. Stateless kernels: the caller passes one pair's geometry and
-// its history (state bits, tangential spring), and receives the force on particle i.
+// The paper's contact model, "brittle" (the default of [[interactions]] model): the elastic perfectly brittle
+// bonded contact, Eqs. (12)-(14), and the compression-only Coulomb contact that replaces it once the bond has
+// broken. Stateless kernels: the caller passes one pair's geometry and its history (state bits, tangential
+// spring), and receives the force on particle i. The model's declaration (contact/contact_model.hpp) is at the end.
 #pragma once
 
 #include <cmath>
 #include <cstdint>
 
+#include "contact/contact_model.hpp"
+#include "contact/pair_kinematics.hpp"
 #include "core/vec.hpp"
-#include "model/contact_list.hpp"
+#include "model/contact_state.hpp"
 #include "model/material.hpp"
 
 namespace rockdem {
 
-enum class BreakMode : std::uint8_t { None = 0, Tensile = 1, Shear = 2, TensileAndShear = 3 };
 
-/// Geometry of one pair at step n.
+/// Geometry of one pair at step n: what the brittle law reads of the pair's kinematics (brittle_geometry).
 template <int D>
 struct ContactGeometry {
     Vec<D> normal{};            ///< n, unit vector from i towards j (or towards the wall)
@@ -23,29 +25,14 @@ struct ContactGeometry {
     Tangential<D> tangential_increment{};  ///< Delta u_t: relative tangential displacement of j w.r.t. i in the last step [m]
 };
 
-/// The tangent of a 2D pair, t = (-n_y, n_x): n turned a quarter turn anticlockwise, so that n x t = 1.
-inline Vec2 tangent_of(const Vec2& n) { return Vec2{{-n[1], n[0]}}; }
+template <int D>
+[[gnu::always_inline]] inline ContactGeometry<D> brittle_geometry(const PairKinematics<D>& k) {
+    return {k.normal, k.distance, k.contact_distance, k.tangential_increment};
+}
+
 /// A tangential quantity as a vector of the plane: s t in 2D, the vector itself in 3D.
 inline Vec2 in_contact_plane(real s, const Vec2& n) { return s * tangent_of(n); }
 inline Vec3 in_contact_plane(const Vec3& u, const Vec3&) { return u; }
-/// The tangential part of a vector a: a.t in 2D, a - (a.n) n in 3D.
-inline real tangential_part(const Vec2& a, const Vec2& n) { return dot(a, tangent_of(n)); }
-inline Vec3 tangential_part(const Vec3& a, const Vec3& n) { return a - dot(a, n) * n; }
-/// W x n for a spin W, as a tangential quantity (it lies in the contact plane): in 2D W x n = W t, so its
-/// length along t is W itself; in 3D the cross product.
-inline real spin_cross_normal(real spin, const Vec2&) { return spin; }
-inline Vec3 spin_cross_normal(const Vec3& spin, const Vec3& n) { return cross(spin, n); }
-
-/// What the law returns for one pair.
-template <int D>
-struct ContactResponse {
-    Vec<D> force_on_i{};       ///< F = n F_n + F_T, Eq. (12)
-    real normal_force = 0;     ///< F_n, positive in tension
-    Tangential<D> shear_force{};  ///< F_T (2D: along t, so that the torque on i is its lever times this)
-    BreakMode broke = BreakMode::None;
-    real normal_force_at_break = 0;  ///< trial F_n when the bond broke
-    real shear_force_at_break = 0;   ///< trial |F_T| when the bond broke
-};
 
 /// Bring the stored tangential spring of a 3D pair into the current contact plane (the pair may have
 /// rotated), keeping its length. A 2D spring needs nothing: it is kept as its length along the tangent t,
@@ -188,13 +175,48 @@ template <int D>
     return r;
 }
 
-inline const char* break_mode_name(BreakMode m) {
-    switch (m) {
-        case BreakMode::Tensile: return "tensile";
-        case BreakMode::Shear: return "shear";
-        case BreakMode::TensileAndShear: return "tensile+shear";
-        default: return "none";
+/// The declaration of the brittle model. Its parameters are the table's own row (ContactParams); its history is
+/// the contact list's shared fields (d0, the strength factor, u_t, F_n: model/contact_list.hpp), which every
+/// model's linear contact uses, so it adds none. Its law is inlined into the pair loop and the 3D SIMD lanes
+/// (elastic_brittle_contact); a break is logged with the trial F_n and |F_T| (BondBreak, engine/world.hpp).
+struct Brittle {
+    static constexpr const char* name = "brittle";
+    using Parameters = ContactParams;
+    template <int D>
+    using History = NoHistory;
+    static constexpr bool carries_moment = false;
+    static constexpr bool walls = true;  ///< it acts between a particle and a wall too
+    static constexpr const char* kStiffness2D = "Pa (N/m per m of thickness)";
+    static constexpr const char* kStrength2D = "N/m (per m of thickness)";
+    /// The keys of [[interactions]], Eqs. (13)-(14).
+    static constexpr ModelParameter<ContactParams> parameters[] = {
+        {"normal_stiffness", &ContactParams::normal_stiffness, kStiffness2D, "N/m", 1, 1e16, false, false,
+         ParameterDefault::Required, 0, nullptr, 1, true, true},
+        {"shear_stiffness", &ContactParams::shear_stiffness, kStiffness2D, "N/m", 0, 1e16, false, false,
+         ParameterDefault::SameAs, 0, "normal_stiffness", 1, true, true},
+        {"friction_coefficient", &ContactParams::friction_coefficient, "", "", 0, 100, false, false,
+         ParameterDefault::Value, 0, nullptr, 1, true, false},
+        {"bond_tensile_strength", &ContactParams::bond_tensile_strength, kStrength2D, "N", 0, 1e20, false, false,
+         ParameterDefault::Value, 0, nullptr, 1, true, false},
+        {"bond_shear_strength", &ContactParams::bond_shear_strength, kStrength2D, "N", 0, 1e20, false, false,
+         ParameterDefault::Value, 0, nullptr, 1, true, false},
+    };
+    /// The row of the interaction table: the parameters themselves.
+    static ContactParams contact_params(const Parameters& p) { return p; }
+    /// Whether bonding (bond_touching_pairs) makes bonds of this pair: it has a bond strength.
+    static bool bonds(const ContactParams& c, const Parameters&) {
+        return c.bond_tensile_strength > 0 || c.bond_shear_strength > 0;
     }
-}
+    /// The springs of the critical time step (Eqs. 10-11): k_n and k_t; no rotational spring.
+    static ContactStiffness time_step_stiffness(const ContactParams& c, const Parameters&, real, real, int) {
+        return {c.normal_stiffness, c.shear_stiffness, 0, 0};
+    }
+    /// The energy of slot k's springs (spring_energy); r_i, r_j: its particles' radii.
+    template <int D, typename List>
+    static real energy(const ContactParams& c, const Parameters&, const List& list, std::size_t k, real, real) {
+        return spring_energy<D>(c, list.normal_force[k], list.shear_displacement[k]);
+    }
+};
+
 
 }  // namespace rockdem
