@@ -179,8 +179,9 @@ long bond_touching_pairs_bulk(World<D>& w, real tol) {
         if (!p.defined || (p.bond_tensile_strength <= 0 && p.bond_shear_strength <= 0)) continue;
         const real distance = norm(w.particles.position[b] - w.particles.position[a]);
         if (distance - w.particles.radius[a] - w.particles.radius[b] > tol) continue;
-        w.contacts.push_back(a, b, w.interactions.pair_index(mi, mj));
-        w.contacts.state.back() = kBonded | kFresh;
+        const int pair = w.interactions.pair_index(mi, mj);
+        w.contacts.push_back(a, b, pair, w.interactions.slot_state(pair));
+        w.contacts.state.back() |= kBonded | kFresh;
         w.contacts.bond_length.back() = distance;
         ++made;
     }
