@@ -45,9 +45,11 @@ WARMUP = 20              # peers: untimed steps before the timed ones (rockdem: 
 # The moment-carrying bond, like for like (rockdem-pbond: the parallel bond of Potyondy & Cundall 2004;
 # esys-rotbond: ESyS's RotBond with its bending and torsion springs on). A bond of radius
 # Rb = lambda min(r_i, r_j), lambda = 1; ESyS takes one set of spring constants for every bond, so it gets
-# those of Rb = 7/6 mm, the mean of min(r_i, r_j) for radii uniform in [1, 1.5] mm. Its normal and shear
-# springs k_b A equal the common case's kn at that radius, its bending and twisting springs are k_b I and
-# k_b J; its strengths are the common case's bond strength over A (tension and cohesion; friction angle 0)
+# those of Rb = 7/6 mm, the mean of min(r_i, r_j) for radii uniform in [1, 1.5] mm. rockdem's patch and its
+# linear contact springs share the common case's kn (k_b A = kn/2 at that radius, contact springs kn/2: a bonded
+# pair as stiff as the brittle bond; with the patch alone at kn, B49k's critical step, 9.07e-8 s, falls below
+# the common 1e-7 s); ESyS's RotBond is the whole bond (normal and shear springs kn). The bending and twisting
+# springs are k_b I and k_b J; the strengths are the common case's bond strength over A (tension and cohesion; friction angle 0)
 # and the moments that reach them alone (beta = 1): M_b = strength I / (A Rb), M_t = strength J / (A Rb).
 # 2D per m of thickness: A = 2 Rb, I = 2/3 Rb^3; 3D: A = pi Rb^2, I = pi Rb^4 / 4; J = 2 I (in 2D nothing
 # twists: J only gives ESyS's torsion spring a value).
@@ -265,7 +267,7 @@ def load_case(work, name):
 
 def rock_bond_keys(dim, parallel_bond):
     """The rock pair's bond keys: the paper's bond (Eq. 13-14: strengths in N, 2D N/m), or the parallel bond
-    above (model = "parallel_bond", in parallel with the linear contact springs kn = ks)."""
+    above (model = "parallel_bond", in parallel with the linear contact springs, kn/2 each)."""
     kn = KN_2D if dim == 2 else KN_3D
     bond = BOND_2D if dim == 2 else BOND_3D
     if not parallel_bond:
@@ -274,8 +276,8 @@ def rock_bond_keys(dim, parallel_bond):
     return "\n".join([
         'model = "parallel_bond"',
         "radius_multiplier = 1.0",
-        f"bond_normal_stiffness = {kn / area!r}      # Pa/m: k_b A = kn at Rb = 7/6 mm",
-        f"bond_shear_stiffness = {kn / area!r}",
+        f"bond_normal_stiffness = {kn / (2 * area)!r}      # Pa/m: k_b A = kn/2 at Rb = 7/6 mm",
+        f"bond_shear_stiffness = {kn / (2 * area)!r}",
         f"bond_tensile_strength = {bond / area!r}      # Pa: the common bond strength over A",
         f"bond_cohesion = {bond / area!r}",
         "bond_friction_angle = 0.0",
@@ -296,7 +298,8 @@ def rockdem_input(work, name, meta, steps, parallel_bond=False):
     nlo[ax], nhi[ax] = 1.0, -1.0
     vlo[ax], vhi[ax] = PLATEN_SPEED, -PLATEN_SPEED
     kn = KN_2D if dim == 2 else KN_3D
-    text = template("rockdem.toml", DIM=dim, STEPS=steps, DT=DT, DENSITY=DENSITY, DAMPING=DAMPING, KN=kn,
+    contact_kn = kn / 2 if parallel_bond else kn  # the parallel bond's contact springs: kn/2 beside the patch's
+    text = template("rockdem.toml", DIM=dim, STEPS=steps, DT=DT, DENSITY=DENSITY, DAMPING=DAMPING, KN=kn, ROCK_KN=contact_kn,
                     FRICTION=FRICTION, BOND_KEYS=rock_bond_keys(dim, parallel_bond), CSV=f"{name}.csv", GAP=GAP_TOL,
                     PLO=vec(plo), PHI=vec(phi), NLO=vec(nlo), NHI=vec(nhi), VLO=vec(vlo), VHI=vec(vhi))
     p = work / "specimens" / f"{name}_rockdem{'_pbond' if parallel_bond else ''}.toml"
@@ -353,7 +356,7 @@ def esys_input(work, name, meta, steps, workers, moments=False):
     if moments:
         area, inertia, polar = bond_section(dim)
         thickness = 1e-3 if dim == 2 else 1.0
-        k_bond = (KN_2D if dim == 2 else KN_3D) / area      # Pa/m
+        k_bond = (KN_2D if dim == 2 else KN_3D) / (2 * area)      # Pa/m, as rockdem-pbond's
         kb, kt = k_bond * inertia * thickness * 1e6, k_bond * polar * thickness * 1e6
         brk_b, brk_t = brk * inertia / (area * BOND_RADIUS) * 1e3, brk * polar / (area * BOND_RADIUS) * 1e3
     ax = dim - 1

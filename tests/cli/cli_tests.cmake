@@ -69,6 +69,13 @@ foreach(_steps 300 1)
   set_tests_properties(cli.stepping_time_${_steps} PROPERTIES LABELS cli TIMEOUT 60)
 endforeach()
 
+# bench/peers' inputs for the moment-carrying bonds (esys-rotbond, rockdem-pbond) against numbers worked out by
+# hand, and rockdem reading them (bench/peers/test_peers_inputs.py; Debian's python3, ROCKDEM_VTK_PYTHON).
+add_test(NAME cli.bench_peers_inputs
+         COMMAND ${ROCKDEM_VTK_PYTHON} ${PROJECT_SOURCE_DIR}/bench/peers/test_peers_inputs.py $<TARGET_FILE:rockdem>
+                 ${_cli_out}/bench_peers_inputs)
+set_tests_properties(cli.bench_peers_inputs PROPERTIES LABELS cli TIMEOUT 60)
+
 # An unusable --out and output files that cannot be written (tests/cli/check_output_folder.cmake).
 add_test(NAME cli.output_folder
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rockdem> -DSCENARIO=${PROJECT_SOURCE_DIR}/examples/bond_tension.toml
