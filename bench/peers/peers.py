@@ -78,7 +78,7 @@ ALL_CODES_NOTE = {
     "esys": "bonded: RotBond (kn=ks, break by force) + RotFriction + local damping 0.1 + 2 moving planar walls",
     "esys-rotbond": "bonded: RotBond with bending and torsion springs (kn=ks, kb, kt; break by force and moment) "
                     "+ RotFriction + local damping 0.1 + 2 moving planar walls",
-    "rockdem-pbond": "bonded: parallel bond (PC2004; k_b A = kn, bending and twist) + linear contact springs + "
+    "rockdem-pbond": "bonded: parallel bond (PC2004; k_b A = kn/2, bending and twist) + linear contact springs kn/2 + "
                      "friction + damping 0.1 + 2 moving planes",
     "yade": "bonded: CohFrictMat fragile (kn=ks, no moments) + NewtonIntegrator damping 0.1 + 2 moving boxes",
     "lammps": "UNBONDED gran/hooke/history (no BPM in the Debian build) + wall/gran/region moving planes",
