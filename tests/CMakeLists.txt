@@ -16,6 +16,7 @@ add_executable(rockdem_tests
   engine/test_mesh_contact.cpp        # spheres on triangle meshes: shared edges and vertices
   engine/test_tool_wear.cpp           # Archard wear of a tool element: exact answers
   engine/test_bond_pairs.cpp          # explicit bonds in one merge: the contact list of bonding one by one
+  engine/test_interaction_range.cpp   # bonds within gamma (r_i + r_j): counted, kept, broken at R_n, in the time step
   engine/test_renumbering.cpp         # space-filling-curve renumbering is a relabelling
   engine/test_simd_lanes.cpp          # the 3D pair loop in SIMD lanes gives the scalar bits
   engine/test_confining_pressure.cpp  # the confining pressure on the exposed surface

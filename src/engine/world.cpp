@@ -160,17 +160,23 @@ Index World<D>::add_polyline(const std::string& name, const std::vector<Vec<D>>&
 }
 
 template <int D>
-long World<D>::bond_touching_pairs(real gap_tolerance) {
+long World<D>::bond_touching_pairs(real gap_tolerance, real interaction_range) {
     std::vector<std::pair<Index, Index>> pairs;
     CellGrid<D> grid;
-    grid.find_pairs(particles.position, particles.radius, gap_tolerance, pairs);
+    // d <= gamma (r_i + r_j) is a gap of at most (gamma - 1)(r_i + r_j) <= (gamma - 1) 2 r_max.
+    const real r_max = particles.size() > 0 ? *std::max_element(particles.radius.begin(), particles.radius.end()) : 0;
+    const real search_gap = interaction_range > 1 ? std::max(gap_tolerance, (interaction_range - 1) * 2 * r_max) : gap_tolerance;
+    grid.find_pairs(particles.position, particles.radius, search_gap, pairs);
     // The grid's pairs come sorted by (i, j), like the contact list: keep the bondable ones, in that order.
     std::size_t kept = 0;
     for (auto [a, b] : pairs) {
         const ContactParams& p = interactions.get(particles.material[a], particles.material[b]);
         if (!p.defined || (p.bond_tensile_strength <= 0 && p.bond_shear_strength <= 0)) continue;
         const real gap = norm(particles.position[b] - particles.position[a]) - particles.radius[a] - particles.radius[b];
-        if (gap > gap_tolerance) continue;
+        const real reach = interaction_range > 1
+                               ? std::max(gap_tolerance, (interaction_range - 1) * (particles.radius[a] + particles.radius[b]))
+                               : gap_tolerance;
+        if (gap > reach) continue;
         pairs[kept++] = {a, b};
     }
     pairs.resize(kept);

@@ -93,10 +93,11 @@ public:
     Index add_wall(Wall<D> wall, std::vector<WallPrimitive<D>> prims, bool closed = false);
     Index add_plane(const std::string& name, const Vec<D>& point, const Vec<D>& normal, Index material);
     Index add_polyline(const std::string& name, const std::vector<Vec<D>>& points, bool closed, Index material);
-    /// Bond every particle pair whose gap |x_j - x_i| - r_i - r_j is at most gap_tolerance [m] and whose
-    /// material pair has a bond strength. Each bond is installed stress-free (d0 = current distance).
-    /// Returns the number of bonds made.
-    long bond_touching_pairs(real gap_tolerance);
+    /// Bond every particle pair whose gap |x_j - x_i| - r_i - r_j is at most gap_tolerance [m], or whose
+    /// distance is at most interaction_range (r_i + r_j) (the relative interaction range gamma >= 1 of
+    /// Scholtes & Donze 2013; 1: touching only), and whose material pair has a bond strength. Each bond is
+    /// installed stress-free (d0 = current distance). Returns the number of bonds made.
+    long bond_touching_pairs(real gap_tolerance, real interaction_range = 1);
     /// Mean stress of the particle-pair forces in the present positions, sigma_m = -(1 / (D V)) sum F_n d over
     /// the bonded pairs (F_n = k_n (d - d0), Eq. 13) and the unbonded overlapping ones (F_n = -k_n overlap),
     /// compression positive [Pa] (2D: forces per metre over an area V in m^2). V: the specimen's area or volume.

@@ -285,10 +285,13 @@ bool read_specimen(TableReader& root, World<D>& w, Scenario& sc, std::vector<lon
     real r_min = radii[0], r_max = radii[0];
     for (real x : radii) r_min = std::min(r_min, x), r_max = std::max(r_max, x);
     const real tolerance = r.number("gap_tolerance", gap_tolerance(r_max), 0.01 * r_min);
-    const long bonds = w.bond_touching_pairs(tolerance);
+    const bool ranged = r.has("interaction_range");  // absent: touching pairs only, as before (no echo either)
+    const real range = ranged ? r.number("interaction_range", kInteractionRange) : 1.0;
+    const long bonds = w.bond_touching_pairs(tolerance, range);
     sc.bonds_installed += bonds;
     sc.specimen["material"] = w.materials[material].name;
     sc.specimen["gap_tolerance"] = tolerance;
+    if (ranged) sc.specimen["interaction_range"] = range;
     sc.specimen["bonds"] = bonds;
     sc.specimen["coordination_number"] = 2.0 * real(bonds) / real(positions.size());
     // The residual stress after bonding: bonds are stress-free, so only unbonded overlaps (none when the

@@ -55,6 +55,9 @@ constexpr Range bond_strength(const char* unit) { return {0, 1e20, false, false,
 /// A bonding gap wider than the largest particle would bond particles that are not neighbours (and make the
 /// neighbour search quadratic).
 constexpr Range gap_tolerance(real largest_radius) { return {0, largest_radius, false, false, "m (at most the largest radius)"}; }
+/// The relative interaction range gamma of the bonding, d <= gamma (r_i + r_j) (Scholtes & Donze 2013 use
+/// 1.2-1.5): beyond 2 a bond would reach past the next particle to the one behind it.
+constexpr Range kInteractionRange{1, 2, false, false, "(relative to r_i + r_j)"};
 
 /// The Levenshtein distance between two names (for "did you mean").
 std::size_t edit_distance(const std::string& a, const std::string& b);
