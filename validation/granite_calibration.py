@@ -10,11 +10,11 @@ row per combination, the mean over the seeds (docs/rock_models.md, "Interaction 
   and in direct tension (rockdem has no 3D Brazilian test).
 
 The rock is the built-in's (2D: k_n = k_t = 20 GPa, R_n = 0.1 MN/m; 3D: k_n = k_t = 5e7 N/m, R_n = 100 N),
-with R_t = ratio x R_n and the friction coefficient mu. sigma_c/sigma_t is what the parameters' ratios decide
+with R_t = ratio x R_n and the friction coefficient mu (--kn, --rn: other k_n = k_t and R_n). sigma_c/sigma_t is what the parameters' ratios decide
 (docs/calibration.md, "Method"); k_n and R_n then scale E and the strength level.
 
     python3 validation/granite_calibration.py [--dimension 2|3] [--gamma 1.0,1.2,1.4,1.6] [--ratio 10]
-        [--mu 0.839] [--seeds 3] [--size-factor 1] [--jobs 2] [--rockdem build/rockdem] [--out DIR]
+        [--mu 0.839] [--kn K] [--rn R] [--seeds 3] [--size-factor 1] [--jobs 2] [--rockdem build/rockdem] [--out DIR]
 
 --size-factor f < 1 shrinks the specimens (side x f, particle count x f^D) for a quick look. About 3-10 s of
 CPU per 2D test at full size and 10-40 s per 3D test (more with gamma, which adds bonds). A run whose
@@ -29,6 +29,8 @@ ap.add_argument("--gamma", default="1.0,1.2,1.4,1.6", help="interaction ranges, 
 ap.add_argument("--ratio", default="10", help="R_t/R_n values, comma separated")
 ap.add_argument("--mu", default="0.839", help="friction coefficients, comma separated")
 ap.add_argument("--seeds", type=int, default=3, help="seeds 1..N")
+ap.add_argument("--kn", type=float, default=None, help="k_n = k_t (default: the built-in's, 2D 2e10 Pa, 3D 5e7 N/m)")
+ap.add_argument("--rn", type=float, default=None, help="R_n (default: the built-in's, 2D 1e5 N/m, 3D 100 N)")
 ap.add_argument("--size-factor", type=float, default=1.0)
 ap.add_argument("--jobs", type=int, default=2)
 ap.add_argument("--rockdem", default=os.path.join(ROOT, "build", "rockdem"))
@@ -96,12 +98,16 @@ def size_overrides(test):
 
 
 def run(test, gamma, ratio, mu, seed):
-    rn = 1e5 if a.dimension == 2 else 100.0
-    tag = f"{a.dimension}d-{test}-g{gamma}-r{ratio}-mu{mu}-f{a.size_factor}-s{seed}"
+    rn = a.rn or (1e5 if a.dimension == 2 else 100.0)
+    tag = f"{a.dimension}d-{test}-g{gamma}-r{ratio}-mu{mu}-f{a.size_factor}" + (f"-kn{a.kn:g}" if a.kn else "") + (f"-rn{a.rn:g}" if a.rn else "") + f"-s{seed}"
     out = os.path.join(a.out, tag)
     if not os.path.exists(os.path.join(out, "summary.json")):
         sets = [f"specimen.seed={seed}", f"specimen.interaction_range={gamma}", f"interactions[0].bond_shear_strength={ratio * rn!r}",
                 f"interactions[0].friction_coefficient={mu}"] + size_overrides(test)
+        if a.rn:
+            sets.append(f"interactions[0].bond_tensile_strength={a.rn!r}")
+        if a.kn:
+            sets += [f"interactions[0].normal_stiffness={a.kn!r}", f"interactions[0].shear_stiffness={a.kn!r}"]
         cmd = [a.rockdem, "run", scenario_file(test), "--threads", "1", "--quiet", "--out", out]
         for s in sets:
             cmd += ["--set", s]

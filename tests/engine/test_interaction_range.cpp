@@ -45,7 +45,7 @@ TEST(InteractionRange, BondsExactlyThePairsWithinGammaTimesTheRadiusSum) {
     }
 }
 
-// Two discs 2.8 mm apart (gap 0.8 mm, eight times the Verlet skin), bonded by gamma = 1.4; disc j is pulled
+// Two discs 2.79 mm apart (d / (r_i + r_j) = 1.395; gap 0.79 mm, about eight Verlet skins), bonded by gamma = 1.4; disc j is pulled
 // away at v = 1 m/s. Through the rebuilds its stretch passes (five skins before it breaks) the bond holds
 // F_n = k_n (d - d0) and breaks at the first step with k_n v t > R_n; then the discs are apart, with no force.
 TEST(InteractionRange, ABondAcrossAGapOutlivesTheRebuildsAndBreaksAtItsStrength) {
@@ -54,7 +54,7 @@ TEST(InteractionRange, ABondAcrossAGapOutlivesTheRebuildsAndBreaksAtItsStrength)
     w.settings.auto_time_step = false;
     w.settings.time_step = dt;
     add_ball(w, v2(0, 0), 0.001, v2(0, 0), Constraint::Fixed);
-    add_ball(w, v2(0.0028, 0), 0.001, v2(v, 0), Constraint::PrescribedVelocity);
+    add_ball(w, v2(0.00279, 0), 0.001, v2(v, 0), Constraint::PrescribedVelocity);
     ASSERT_EQ(w.bond_touching_pairs(0.0, 1.39), 0);
     ASSERT_EQ(w.bond_touching_pairs(0.0, 1.40), 1);
     w.prepare();
@@ -63,9 +63,10 @@ TEST(InteractionRange, ABondAcrossAGapOutlivesTheRebuildsAndBreaksAtItsStrength)
     w.run(break_step - 100);
     EXPECT_GE(w.neighbour_rebuilds(), 3) << "the stretch must have forced rebuilds";
     ASSERT_EQ(w.intact_bond_count(), 1);
-    const real d = norm(w.particles.position[1] - w.particles.position[0]);
+    // The last step's force is of x^n; the positions are already x^(n+1) = x^n + v dt.
+    const real d = norm(w.particles.position[1] - w.particles.position[0]) - v * dt;
     EXPECT_NEAR(w.contacts.normal_force[0], kn * (d - d0), 1e-9 * rn);  // Eq. (13), tension positive
-    EXPECT_NEAR(d - d0, v * w.time(), 1e-12);
+    EXPECT_NEAR(d - d0, v * (w.time() - dt), 1e-12);
     w.run(200);
     ASSERT_EQ(w.broken_bond_count(), 1);
     EXPECT_EQ(w.broken_bonds[0].mode, BreakMode::Tensile);
