@@ -14,9 +14,10 @@ with R_t = ratio x R_n and the friction coefficient mu (--kn, --rn: other k_n = 
 (docs/calibration.md, "Method"); k_n and R_n then scale E and the strength level.
 
     python3 validation/granite_calibration.py [--dimension 2|3] [--gamma 1.0,1.2,1.4,1.6] [--ratio 10]
-        [--mu 0.839] [--kn K] [--rn R] [--seeds 3] [--size-factor 1] [--jobs 2] [--rockdem build/rockdem] [--out DIR]
+        [--mu 0.839] [--kn K] [--rn R] [--set KEY=VALUE --tag NAME] [--seeds 3] [--size-factor 1] [--jobs 2] [--rockdem build/rockdem] [--out DIR]
 
---size-factor f < 1 shrinks the specimens (side x f, particle count x f^D) for a quick look. About 3-10 s of
+--ratio 0 leaves R_t out, for another contact model given by --set (its keys, docs/scenario_format.md); the
+--tag names those overrides in OUT. --size-factor f < 1 shrinks the specimens (side x f, particle count x f^D) for a quick look. About 3-10 s of
 CPU per 2D test at full size and 10-40 s per 3D test (more with gamma, which adds bonds). A run whose
 summary.json exists in OUT is not run again.
 """
@@ -32,6 +33,9 @@ ap.add_argument("--seeds", type=int, default=3, help="seeds 1..N")
 ap.add_argument("--kn", type=float, default=None, help="k_n = k_t (default: the built-in's, 2D 2e10 Pa, 3D 5e7 N/m)")
 ap.add_argument("--rn", type=float, default=None, help="R_n (default: the built-in's, 2D 1e5 N/m, 3D 100 N)")
 ap.add_argument("--size-factor", type=float, default=1.0)
+ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                help="a further override of every run (repeatable), e.g. interactions[0].model=\"parallel_bond\"")
+ap.add_argument("--tag", default="", help="a name for the --set overrides in OUT's folder names")
 ap.add_argument("--jobs", type=int, default=2)
 ap.add_argument("--rockdem", default=os.path.join(ROOT, "build", "rockdem"))
 ap.add_argument("--out", default="/tmp/rockdem-granite-study")
@@ -76,11 +80,13 @@ seed = 1
 
 def scenario_file(test):
     """The set-up of one test as a file in OUT (2D: the built-in, 3D: calibrate's box)."""
-    path = os.path.join(a.out, f"{a.dimension}d-{test}.toml")
+    path = os.path.join(a.out, f"{a.dimension}d-{test}" + (f"-{a.tag}" if a.tag else "") + ".toml")
     if a.dimension == 2:
         text = subprocess.run([a.rockdem, "show", "paper-" + test], check=True, capture_output=True, text=True).stdout
     else:
         text = ROCK_3D.format(test=test, stop=0.5 if test == "tension" else 0.7)
+    if any("parallel_bond" in x for x in a.set):  # R_t is the brittle law's: the parallel bond refuses it
+        text = "\n".join(l for l in text.splitlines() if not l.startswith("bond_shear_strength")) + "\n"
     with open(path, "w") as f:
         f.write(text)
     return path
@@ -99,15 +105,17 @@ def size_overrides(test):
 
 def run(test, gamma, ratio, mu, seed):
     rn = a.rn or (1e5 if a.dimension == 2 else 100.0)
-    tag = f"{a.dimension}d-{test}-g{gamma}-r{ratio}-mu{mu}-f{a.size_factor}" + (f"-kn{a.kn:g}" if a.kn else "") + (f"-rn{a.rn:g}" if a.rn else "") + f"-s{seed}"
+    tag = f"{a.dimension}d-{test}-g{gamma}-r{ratio}-mu{mu}-f{a.size_factor}" + (f"-kn{a.kn:g}" if a.kn else "") + (f"-rn{a.rn:g}" if a.rn else "") + (f"-{a.tag}" if a.tag else "") + f"-s{seed}"
     out = os.path.join(a.out, tag)
     if not os.path.exists(os.path.join(out, "summary.json")):
-        sets = [f"specimen.seed={seed}", f"specimen.interaction_range={gamma}", f"interactions[0].bond_shear_strength={ratio * rn!r}",
-                f"interactions[0].friction_coefficient={mu}"] + size_overrides(test)
+        sets = [f"specimen.seed={seed}", f"specimen.interaction_range={gamma}", f"interactions[0].friction_coefficient={mu}"] + size_overrides(test)
+        if ratio > 0:  # the brittle law's R_t (--ratio 0: another model, set by --set)
+            sets.append(f"interactions[0].bond_shear_strength={ratio * rn!r}")
         if a.rn:
             sets.append(f"interactions[0].bond_tensile_strength={a.rn!r}")
         if a.kn:
             sets += [f"interactions[0].normal_stiffness={a.kn!r}", f"interactions[0].shear_stiffness={a.kn!r}"]
+        sets += a.set
         cmd = [a.rockdem, "run", scenario_file(test), "--threads", "1", "--quiet", "--out", out]
         for s in sets:
             cmd += ["--set", s]
