@@ -124,7 +124,9 @@ void check_declarations() {
         using T = typename std::remove_cvref_t<decltype(f)>::value_type;
         const auto& a = owner.*f.array;
         ASSERT_EQ(a.size(), 3u) << f.name;
-        if (std::string(f.name) != "i" && std::string(f.name) != "j") EXPECT_TRUE(same_bytes(a[0], f.fresh)) << f.name;
+        if (std::string(f.name) != "i" && std::string(f.name) != "j") {
+            EXPECT_TRUE(same_bytes(a[0], f.fresh)) << f.name;
+        }
         EXPECT_TRUE(same_bytes(a[1], sample<D, T>(100 * field + 2))) << f.name;
         EXPECT_TRUE(same_bytes(a[2], sample<D, T>(100 * field + 0))) << f.name;
         ++field;
@@ -141,8 +143,11 @@ void check_declarations() {
         EXPECT_TRUE(same_bytes(a[0], sample<D, T>(100 * field + 0))) << f.name;
         ++field;
     });
-    if constexpr (D == 3) EXPECT_EQ(swapped.shear_displacement[1][0], -before.shear_displacement[1][0]);
-    if constexpr (D == 2) EXPECT_EQ(swapped.shear_displacement[1], before.shear_displacement[1]);
+    if constexpr (D == 3) {
+        EXPECT_EQ(swapped.shear_displacement[1][0], -before.shear_displacement[1][0]);
+    } else {
+        EXPECT_EQ(swapped.shear_displacement[1], before.shear_displacement[1]);
+    }
     EXPECT_EQ(swapped.load[1].torque_on(0), before.load[1].torque_on(1));
 
     // A list that uses only the brittle law holds no other model's arrays: they stay empty whatever it does.
@@ -156,7 +161,7 @@ void check_declarations() {
         std::apply([&](const auto&... f) { ((empty = empty && (history.*f.array).empty()), ...); }, history.fields());
         return empty;
     };
-    std::apply([&](const auto&... h) { (EXPECT_TRUE(all_empty(h)), ...); }, plain.history);
+    std::apply([&](const auto&... h) { ([&] { EXPECT_TRUE(all_empty(h)); }(), ...); }, plain.history);
     for (std::size_t m = 1; m < ContactModels::count; ++m) EXPECT_FALSE(plain.uses_model(m));
 }
 
