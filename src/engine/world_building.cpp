@@ -115,10 +115,13 @@ Index World<D>::add_polyline(const std::string& name, const std::vector<Vec<D>>&
 }
 
 template <int D>
-long World<D>::bond_touching_pairs(real gap_tolerance) {
+long World<D>::bond_touching_pairs(real gap_tolerance, real interaction_range) {
     std::vector<std::pair<Index, Index>> pairs;
     CellGrid<D> grid;
-    grid.find_pairs(particles.position, particles.radius, gap_tolerance, pairs);
+    // d <= gamma (r_i + r_j) is a gap of at most (gamma - 1)(r_i + r_j) <= (gamma - 1) 2 r_max.
+    const real r_max = particles.size() > 0 ? *std::max_element(particles.radius.begin(), particles.radius.end()) : 0;
+    const real search_gap = interaction_range > 1 ? std::max(gap_tolerance, (interaction_range - 1) * 2 * r_max) : gap_tolerance;
+    grid.find_pairs(particles.position, particles.radius, search_gap, pairs);
     // The grid's pairs come sorted by (i, j), like the contact list: keep the bondable ones, in that order.
     std::size_t kept = 0;
     for (auto [a, b] : pairs) {
@@ -128,7 +131,10 @@ long World<D>::bond_touching_pairs(real gap_tolerance) {
         interactions.with_model(pair, [&](auto model, const ContactParams& row, const auto& mp) { bonds = decltype(model)::bonds(row, mp); });
         if (!bonds) continue;
         const real gap = norm(particles.position[b] - particles.position[a]) - particles.radius[a] - particles.radius[b];
-        if (gap > gap_tolerance) continue;
+        const real reach = interaction_range > 1
+                               ? std::max(gap_tolerance, (interaction_range - 1) * (particles.radius[a] + particles.radius[b]))
+                               : gap_tolerance;
+        if (gap > reach) continue;
         pairs[kept++] = {a, b};
     }
     pairs.resize(kept);
@@ -185,7 +191,7 @@ template Index World<2>::add_particle(const ParticleSpec<2>& spec);
 template Index World<2>::add_wall(Wall<2> wall, std::vector<WallPrimitive<2>> prims, bool closed);
 template Index World<2>::add_plane(const std::string& name, const Vec<2>& point, const Vec<2>& normal, Index material);
 template Index World<2>::add_polyline(const std::string& name, const std::vector<Vec<2>>& points, bool closed, Index material);
-template long World<2>::bond_touching_pairs(real gap_tolerance);
+template long World<2>::bond_touching_pairs(real gap_tolerance, real interaction_range);
 template long World<2>::bond_pairs(const std::vector<std::pair<Index, Index>>& sorted_pairs);
 template void World<2>::add_bond(Index a, Index b);
 template Index World<3>::add_material(Material m);
@@ -194,7 +200,7 @@ template Index World<3>::add_particle(const ParticleSpec<3>& spec);
 template Index World<3>::add_wall(Wall<3> wall, std::vector<WallPrimitive<3>> prims, bool closed);
 template Index World<3>::add_plane(const std::string& name, const Vec<3>& point, const Vec<3>& normal, Index material);
 template Index World<3>::add_polyline(const std::string& name, const std::vector<Vec<3>>& points, bool closed, Index material);
-template long World<3>::bond_touching_pairs(real gap_tolerance);
+template long World<3>::bond_touching_pairs(real gap_tolerance, real interaction_range);
 template long World<3>::bond_pairs(const std::vector<std::pair<Index, Index>>& sorted_pairs);
 template void World<3>::add_bond(Index a, Index b);
 
