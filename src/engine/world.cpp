@@ -265,6 +265,7 @@ long World<D>::compute_pair_forces(const PairArrays<D>& arrays, std::size_t begi
             const Index ahead = second[k + kPrefetchPairs];
             __builtin_prefetch(&x[ahead]), __builtin_prefetch(&v[ahead]), __builtin_prefetch(&w[ahead]);
         }
+        if (state[k] & kOtherModel) [[unlikely]] continue;  // another contact model: after this loop
         const Index i = first[k], j = second[k];
         const real d0 = bond_length[k];
         const PairSeparation<D> separation = pair_separation(x[i], x[j], r[i], r[j], d0);
@@ -276,11 +277,8 @@ long World<D>::compute_pair_forces(const PairArrays<D>& arrays, std::size_t begi
             load[k] = PairLoad<D>{};
             continue;
         }
+        // The paper's law reads no relative rotation: the compiler drops it from here.
         const PairKinematics<D> kin = pair_kinematics(separation, r[i], r[j], v[i], v[j], w[i], w[j], dt);
-        if (state[k] & kOtherModel) [[unlikely]] {  // the pair's interaction has another contact model
-            breaks += compute_model_pair_force(k, kin);
-            continue;
-        }
         const ContactResponse<D> res = elastic_brittle_contact(params[pair[k]], brittle_geometry(kin), d0, spring[k],
                                                               state[k], real(strength_factor[k]));
         normal_force[k] = res.normal_force;
@@ -296,6 +294,31 @@ long World<D>::compute_pair_forces(const PairArrays<D>& arrays, std::size_t begi
             break_shear_force[k] = res.shear_force_at_break;
             ++breaks;
         }
+    }
+    if (contacts.used_groups() != (1u << model_number<Brittle>())) breaks += compute_model_pair_forces(begin, end);
+    return breaks;
+}
+
+/// The slots in [begin, end) of the models other than the paper's law (kOtherModel), after the brittle loop has
+/// passed over them: the same separation test, then the model's law with the pair's kinematics. A second loop, so
+/// that the brittle loop holds no call (a call in it costs the paper's 2D law about 10% in spilled registers).
+template <int D>
+long World<D>::compute_model_pair_forces(std::size_t begin, std::size_t end) {
+    const auto& x = particles.position;
+    const auto& v = particles.velocity;
+    const auto& w = particles.angular_velocity;
+    const auto& r = particles.radius;
+    long breaks = 0;
+    for (std::size_t k = begin; k < end; ++k) {
+        if (!(contacts.state[k] & kOtherModel)) continue;
+        const Index i = contacts.i[k], j = contacts.j[k];
+        const PairSeparation<D> separation = pair_separation(x[i], x[j], r[i], r[j], contacts.bond_length[k]);
+        const bool may_touch = contacts.bonded(k) || separation.distance < separation.contact_distance;
+        if (!may_touch || separation.distance == 0) {
+            contacts.separate(k);
+            continue;
+        }
+        breaks += compute_model_pair_force(k, pair_kinematics(separation, r[i], r[j], v[i], v[j], w[i], w[j], dt_));
     }
     return breaks;
 }

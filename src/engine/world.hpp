@@ -186,6 +186,7 @@ private:
     PairArrays<D> pair_arrays();  ///< the pointers of the pair loop
     /// Slot k of a pair whose model is not the brittle law (kOtherModel), by that model's law; returns 1 if it broke.
     long compute_model_pair_force(std::size_t k, const PairKinematics<D>& kin);
+    long compute_model_pair_forces(std::size_t begin, std::size_t end);  ///< the other models' slots in [begin, end)
     void compute_wall_contact_forces();
     void compute_wall_contacts_of_particle(Index p);
     void collect_breakage_events();
