@@ -1,7 +1,7 @@
 // The parallel bond (contact/parallel_bond.hpp) in the engine, 2D and 3D, against exact answers:
 //   the rotational period of a bonded disc/sphere on its bending (and twisting) spring;
-//   a straight chain of bonded discs as a cantilever under a tip load, against the exact solution of the
-//   discrete beam (each bond a shear spring at the contact point and a bending spring);
+//   a straight chain of bonded discs/spheres as a cantilever under a tip load and under a tip moment, against the
+//   exact solution of the discrete beam (each bond a shear spring at the contact point and a bending spring);
 //   energy conservation of an undamped vibrating bonded lattice;
 //   1 thread against 2 threads, bitwise;
 //   a pair computed by the engine as by the kernel.
@@ -203,10 +203,14 @@ template <int D>
 void expect_cantilever_under_a_tip_load() {
     // Gravity on a chain whose last particle is 100 times denser: a tip load and the chain's own small weight,
     // both in the exact solution. Small enough (rotations ~1e-7 rad) that the geometry stays linear to 1e-6.
+    // 3D: the chain bends about z, the bending spring and the shear at the lever arms as in 2D (no twist).
     World<D> w = chain<D>(100 * kDensity);
     w.settings.gravity[1] = -0.1;
     w.prepare();
-    w.run(40000);
+    // The damped chain settles as exp(-steps / tau), its slowest mode's tau longer in 3D (the heavy tip's mass
+    // r^3 against the bending spring kb_n I ~ r^4 at the step set by the light particles): the error of the
+    // settled state is 2e-7 of the tip's values after 40,000 steps in 2D and 120,000 in 3D (5e-3 after 40,000).
+    w.run(D == 2 ? 40000 : 120000);
     std::vector<real> load;
     for (int k = 0; k < kChain; ++k) load.push_back(w.particles.mass[std::size_t(k)] * -0.1);
     const BondSection s = section<D>();
@@ -222,6 +226,64 @@ void expect_cantilever_under_a_tip_load() {
 }
 
 TEST(ParallelBondEngine, CantileverUnderATipLoad2D) { expect_cantilever_under_a_tip_load<2>(); }
+TEST(ParallelBondEngine, CantileverUnderATipLoad3D) { expect_cantilever_under_a_tip_load<3>(); }
+
+/// A spin about z of magnitude w (2D: the number).
+template <int D>
+Spin<D> spin_about_z(real w) {
+    if constexpr (D == 2)
+        return w;
+    else
+        return Vec3{{0, 0, w}};
+}
+
+template <int D>
+void expect_cantilever_under_a_tip_moment() {
+    // The tip's rotation is held (rotation_locked: its spin is never integrated, its translation is free): it is
+    // first turned at a constant spin to theta_tip, then stopped, and the chain settles under the damping. The tip
+    // then carries the moment M0 = K_b theta_tip / (N - 1) and no transverse force: every bond carries the same
+    // moment M0 and no shear, theta_k = k M0 / K_b and y_{k+1} - y_k = (L/2) (theta_k + theta_{k+1}).
+    World<D> w = chain<D>(kDensity);
+    const Index tip = kChain - 1;
+    w.particles.rotation_locked[std::size_t(tip)] = 1;
+    w.prepare();
+    w.step();  // installs the bonds (fresh: no increment in this step)
+    constexpr int kTurn = 2000;
+    const real target = 1e-6;  // rad: the geometry stays linear to ~1e-6
+    w.particles.angular_velocity[std::size_t(tip)] = spin_about_z<D>(target / (kTurn * w.time_step()));
+    w.run(kTurn);
+    w.particles.angular_velocity[std::size_t(tip)] = Spin<D>{};
+    w.run(40000);
+    const real theta_tip = rotation_about_z(w, tip);
+    EXPECT_NEAR(theta_tip, target, 1e-9 * target);
+    const BondSection s = section<D>();
+    const real kb = kBondKn * s.inertia;
+    const BeamSolution b = discrete_beam(kChain, kSpacing, kBondKs * s.area, kb, {}, theta_tip, true);
+    const real m0 = kb * theta_tip / (kChain - 1);
+    EXPECT_NEAR(b.tip_moment, m0, 1e-15 * m0);
+    for (int k = 1; k < kChain; ++k) {
+        EXPECT_NEAR(w.particles.position[std::size_t(k)][1], b.y[std::size_t(k)], 1e-5 * std::abs(b.y.back())) << k;
+        EXPECT_NEAR(rotation_about_z(w, k), k * m0 / kb, 1e-5 * theta_tip) << k;
+    }
+    // The bonds' moments: each M0 about z (on i; 3D: no twist, nothing about x or y), and no shear force.
+    const auto& h = std::get<model_number<ParallelBond>()>(w.contacts.history);
+    const real shear_scale = m0 / kSpacing;
+    for (std::size_t c = 0; c + 1 < std::size_t(kChain); ++c) {
+        if constexpr (D == 2) {
+            EXPECT_NEAR(h.bond_bending_moment[c], m0, 1e-5 * m0) << c;
+            EXPECT_NEAR(h.bond_shear_force[c], 0, 1e-5 * shear_scale) << c;
+        } else {
+            EXPECT_NEAR(h.bond_bending_moment[c][2], m0, 1e-5 * m0) << c;
+            EXPECT_NEAR(norm(Vec3{{h.bond_bending_moment[c][0], h.bond_bending_moment[c][1], 0}}), 0, 1e-9 * m0) << c;
+            EXPECT_NEAR(h.bond_twist_moment[c], 0, 1e-9 * m0) << c;
+            EXPECT_NEAR(norm(h.bond_shear_force[c]), 0, 1e-5 * shear_scale) << c;
+        }
+    }
+    EXPECT_GT(b.y.back(), 0);  // turned anticlockwise, the chain bends up
+}
+
+TEST(ParallelBondEngine, CantileverUnderATipMoment2D) { expect_cantilever_under_a_tip_moment<2>(); }
+TEST(ParallelBondEngine, CantileverUnderATipMoment3D) { expect_cantilever_under_a_tip_moment<3>(); }
 
 
 // ---- a vibrating lattice: energy, threads -----------------------------------------------------------------
