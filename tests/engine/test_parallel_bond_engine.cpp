@@ -228,33 +228,55 @@ void expect_cantilever_under_a_tip_load() {
 TEST(ParallelBondEngine, CantileverUnderATipLoad2D) { expect_cantilever_under_a_tip_load<2>(); }
 TEST(ParallelBondEngine, CantileverUnderATipLoad3D) { expect_cantilever_under_a_tip_load<3>(); }
 
-/// A spin about z of magnitude w (2D: the number).
+/// A chain along x turned about `axis` (2D: z; 3D: z or y, both perpendicular to the chain): the unit spin about
+/// it, the direction e = axis x x in which a positive turn deflects the chain, and the rotation of particle p about
+/// it (3D: from its quaternion (w, x, y, z), a rotation about that axis alone).
 template <int D>
-Spin<D> spin_about_z(real w) {
-    if constexpr (D == 2)
-        return w;
-    else
-        return Vec3{{0, 0, w}};
-}
+struct BendingAxis {
+    int axis = 2;
+    Spin<D> unit() const {
+        if constexpr (D == 2) {
+            return 1.0;
+        } else {
+            Vec3 a{};
+            a[std::size_t(axis)] = 1;
+            return a;
+        }
+    }
+    real deflection(const World<D>& w, Index p) const {  // x_p . e, e = +y (about z) or -z (about y)
+        const Vec<D>& x = w.particles.position[std::size_t(p)];
+        if constexpr (D == 2) return x[1];
+        return axis == 2 ? x[1] : -x[2];
+    }
+    real rotation(const World<D>& w, Index p) const {
+        if constexpr (D == 2)
+            return w.particles.orientation[std::size_t(p)];
+        else
+            return 2 * std::atan2(w.particles.orientation[std::size_t(p)][std::size_t(1 + axis)],
+                                  w.particles.orientation[std::size_t(p)][0]);
+    }
+};
 
 template <int D>
-void expect_cantilever_under_a_tip_moment() {
+void expect_cantilever_under_a_tip_moment(const BendingAxis<D>& about) {
     // The tip's rotation is held (rotation_locked: its spin is never integrated, its translation is free): it is
-    // first turned at a constant spin to theta_tip, then stopped, and the chain settles under the damping. The tip
-    // then carries the moment M0 = K_b theta_tip / (N - 1) and no transverse force: every bond carries the same
-    // moment M0 and no shear, theta_k = k M0 / K_b and y_{k+1} - y_k = (L/2) (theta_k + theta_{k+1}).
+    // turned at a constant spin to theta_tip, then stopped, and the chain settles under the damping. The tip then
+    // carries the moment M0 = K_b theta_tip / (N - 1) and no transverse force: every bond carries the same moment
+    // M0 and no shear, theta_k = k M0 / K_b and y_{k+1} - y_k = (L/2) (theta_k + theta_{k+1}). The turn starts
+    // after the first step: a bond takes no increment in the step that installs it (kFresh), and the held tip's
+    // spin of that step would be in its orientation but in no bond.
     World<D> w = chain<D>(kDensity);
     const Index tip = kChain - 1;
     w.particles.rotation_locked[std::size_t(tip)] = 1;
     w.prepare();
-    w.step();  // installs the bonds (fresh: no increment in this step)
+    w.step();  // installs the bonds
     constexpr int kTurn = 2000;
     const real target = 1e-6;  // rad: the geometry stays linear to ~1e-6
-    w.particles.angular_velocity[std::size_t(tip)] = spin_about_z<D>(target / (kTurn * w.time_step()));
+    w.particles.angular_velocity[std::size_t(tip)] = (target / (kTurn * w.time_step())) * about.unit();
     w.run(kTurn);
     w.particles.angular_velocity[std::size_t(tip)] = Spin<D>{};
     w.run(40000);
-    const real theta_tip = rotation_about_z(w, tip);
+    const real theta_tip = about.rotation(w, tip);
     EXPECT_NEAR(theta_tip, target, 1e-9 * target);
     const BondSection s = section<D>();
     const real kb = kBondKn * s.inertia;
@@ -262,10 +284,10 @@ void expect_cantilever_under_a_tip_moment() {
     const real m0 = kb * theta_tip / (kChain - 1);
     EXPECT_NEAR(b.tip_moment, m0, 1e-15 * m0);
     for (int k = 1; k < kChain; ++k) {
-        EXPECT_NEAR(w.particles.position[std::size_t(k)][1], b.y[std::size_t(k)], 1e-5 * std::abs(b.y.back())) << k;
-        EXPECT_NEAR(rotation_about_z(w, k), k * m0 / kb, 1e-5 * theta_tip) << k;
+        EXPECT_NEAR(about.deflection(w, k), b.y[std::size_t(k)], 1e-5 * b.y.back()) << k;
+        EXPECT_NEAR(about.rotation(w, k), k * m0 / kb, 1e-5 * theta_tip) << k;
     }
-    // The bonds' moments: each M0 about z (on i; 3D: no twist, nothing about x or y), and no shear force.
+    // Each bond's moment on its i is M0 about the axis (3D: nothing about the other axes, no twist), no shear force.
     const auto& h = std::get<model_number<ParallelBond>()>(w.contacts.history);
     const real shear_scale = m0 / kSpacing;
     for (std::size_t c = 0; c + 1 < std::size_t(kChain); ++c) {
@@ -273,17 +295,20 @@ void expect_cantilever_under_a_tip_moment() {
             EXPECT_NEAR(h.bond_bending_moment[c], m0, 1e-5 * m0) << c;
             EXPECT_NEAR(h.bond_shear_force[c], 0, 1e-5 * shear_scale) << c;
         } else {
-            EXPECT_NEAR(h.bond_bending_moment[c][2], m0, 1e-5 * m0) << c;
-            EXPECT_NEAR(norm(Vec3{{h.bond_bending_moment[c][0], h.bond_bending_moment[c][1], 0}}), 0, 1e-9 * m0) << c;
+            EXPECT_NEAR(dot(h.bond_bending_moment[c], about.unit()), m0, 1e-5 * m0) << c;
+            EXPECT_NEAR(norm(h.bond_bending_moment[c] - m0 * about.unit()), 0, 1e-5 * m0) << c;
             EXPECT_NEAR(h.bond_twist_moment[c], 0, 1e-9 * m0) << c;
             EXPECT_NEAR(norm(h.bond_shear_force[c]), 0, 1e-5 * shear_scale) << c;
         }
     }
-    EXPECT_GT(b.y.back(), 0);  // turned anticlockwise, the chain bends up
+    EXPECT_GT(b.y.back(), 0);  // a positive turn deflects the chain along e
 }
 
-TEST(ParallelBondEngine, CantileverUnderATipMoment2D) { expect_cantilever_under_a_tip_moment<2>(); }
-TEST(ParallelBondEngine, CantileverUnderATipMoment3D) { expect_cantilever_under_a_tip_moment<3>(); }
+TEST(ParallelBondEngine, CantileverUnderATipMoment2D) { expect_cantilever_under_a_tip_moment<2>({}); }
+TEST(ParallelBondEngine, CantileverUnderATipMoment3D) {
+    expect_cantilever_under_a_tip_moment<3>({2});  // bent in the x-y plane
+    expect_cantilever_under_a_tip_moment<3>({1});  // and in the x-z plane
+}
 
 
 // ---- a vibrating lattice: energy, threads -----------------------------------------------------------------
