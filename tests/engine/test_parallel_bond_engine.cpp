@@ -207,9 +207,8 @@ void expect_cantilever_under_a_tip_load() {
     World<D> w = chain<D>(100 * kDensity);
     w.settings.gravity[1] = -0.1;
     w.prepare();
-    // The damped chain settles as exp(-steps / tau), its slowest mode's tau longer in 3D (the heavy tip's mass
-    // r^3 against the bending spring kb_n I ~ r^4 at the step set by the light particles): 40,000 steps in 2D;
-    // in 3D the tip's rotation is 5e-3 off after 40,000 steps, 1.5e-5 after 80,000, 2e-7 after 120,000.
+    // The damped chain settles geometrically, its slowest mode more slowly in 3D: 40,000 steps in 2D; in 3D the
+    // tip's rotation is 5e-3 off after 40,000 steps, 1.5e-5 after 80,000, 2e-7 after 120,000.
     w.run(D == 2 ? 40000 : 120000);
     std::vector<real> load;
     for (int k = 0; k < kChain; ++k) load.push_back(w.particles.mass[std::size_t(k)] * -0.1);
