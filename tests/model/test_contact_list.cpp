@@ -161,7 +161,8 @@ void check_declarations() {
         std::apply([&](const auto&... f) { ((empty = empty && (history.*f.array).empty()), ...); }, history.fields());
         return empty;
     };
-    const bool histories_empty = std::apply([&](const auto&... h) { return (all_empty(h) && ...); }, plain.history);
+    bool histories_empty = true;
+    std::apply([&](const auto&... h) { ((histories_empty = histories_empty && all_empty(h)), ...); }, plain.history);
     EXPECT_TRUE(histories_empty);
     for (std::size_t m = 1; m < ContactModels::count; ++m) EXPECT_FALSE(plain.uses_model(m));
 }
