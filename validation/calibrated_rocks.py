@@ -20,6 +20,8 @@ Brazilian test). A run whose summary.json exists in OUT is not run again.
 """
 import argparse, glob, json, math, os, re, statistics, subprocess, sys
 
+from rockdem_study import builtin_with_rock
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ap = argparse.ArgumentParser()
 ap.add_argument("--seeds", type=int, default=20, help="seeds 1..N (default 20)")
@@ -32,13 +34,6 @@ rocks = a.rocks or sorted(glob.glob(os.path.join(ROOT, "examples", "materials", 
 os.makedirs(a.out, exist_ok=True)
 
 
-def scenario(test, rock):
-    """The built-in paper-TEST with its [[materials]] and [[interactions]] replaced by `include = [rock]`."""
-    text = subprocess.run([a.rockdem, "show", "paper-" + test], check=True, capture_output=True, text=True).stdout
-    text = text[: text.index("[[materials]]")]
-    return f'include = ["{os.path.abspath(rock)}"]\n' + text
-
-
 def run(test, rock, seed):
     name = os.path.splitext(os.path.basename(rock))[0]
     tag = f"{name}-{test}" + (f"-f{a.brazilian_fraction}" if test == "brazilian" and a.brazilian_fraction else "")
@@ -46,7 +41,7 @@ def run(test, rock, seed):
     if not os.path.exists(os.path.join(out, "summary.json")):
         file = os.path.join(a.out, tag + ".toml")
         with open(file, "w") as f:
-            f.write(scenario(test, rock))
+            f.write(builtin_with_rock(a.rockdem, "paper-" + test, rock))
         cmd = [a.rockdem, "run", file, "--threads", "1", "--quiet", "--out", out, "--set", f"specimen.seed={seed}"]
         if test == "brazilian" and a.brazilian_fraction:
             cmd += ["--set", f"specimen.solid_fraction={a.brazilian_fraction!r}"]

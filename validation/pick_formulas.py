@@ -23,6 +23,8 @@ One thread per run (OMP_NUM_THREADS=1 unless set).
 """
 import argparse, csv, json, math, os, statistics, subprocess, sys
 
+from rockdem_study import PICK_REDUCED, pm, stats
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
 ap.add_argument("--full", action="store_true", help="the built-in's block and cut length, 3 depths x 3 angles")
@@ -39,7 +41,7 @@ depths = a.depths or ("0.004,0.008,0.012" if a.full else "0.003,0.005,0.007")
 angles = a.angles or ("50,60,70" if a.full else "50,65")
 out = a.out or os.path.join(ROOT, "runs", "validation-pick-formulas" + ("-full" if a.full else ""))
 # The reduced case: a smaller block and a shorter cut than the built-in (50 x 30 x 30 mm, 20 mm of cut).
-reduced = [] if a.full else ["--set", "specimen.size=[0.04,0.025,0.025]", "--set", "scenario.cut_length=0.012"]
+reduced = [] if a.full else [x for s in PICK_REDUCED for x in ("--set", s)]
 
 if not a.reuse:
     env = dict(os.environ)
@@ -54,12 +56,6 @@ rows = json.load(open(os.path.join(out, "sweep.json")))
 for r in rows:
     if r["status"] != "completed":
         sys.exit(f"error: {r['run']}: status {r['status']}")
-
-
-def stats(values):
-    m = statistics.fmean(values)
-    sd = statistics.stdev(values) if len(values) > 1 else 0.0
-    return m, sd, min(values), max(values)
 
 
 groups = {}
@@ -98,13 +94,6 @@ lines = [
     "| depth [mm] | attack [deg] | spheres | mean F_c [kN] | peak F_c [kN] | Evans [kN] | Goktan [kN] | mean / Evans | mean / Goktan | peak / Evans | force before a chip / Evans (runs with chips) |",
     "|---|---|---|---|---|---|---|---|---|---|---|",
 ]
-
-
-def pm(s, scale=1.0, digits=3):
-    m, sd, lo, hi = (v * scale for v in s)
-    if math.isnan(m):
-        return "-"
-    return f"{m:.{digits}g} ± {sd:.2g} ({lo:.{digits}g}-{hi:.{digits}g})"
 
 
 for t in table:
