@@ -15,7 +15,7 @@ beside the analytical forces:
 sigma_t, sigma_c (and phi for Nishimatsu) are the rock's: from --sigma-t/--sigma-c/--friction-angle, else from the
 include's header (the '# Built-in lab tests ...' line, else the first line giving 'sigma_c = X MPa' and
 'sigma_t = Y MPa'; phi from a 'phi = Z deg'); without a phi, Nishimatsu's phi is derived from sigma_c and sigma_t
-(the paper's arctan formula, `--phi-from paper`). Each run is given these strengths
+(--phi-from: the paper's arctan formula, the default, or Mohr-Coulomb's asin((sc - st)/(sc + st))). Each run is given these strengths
 (scenario.rock_tensile_strength, rock_compressive_strength) so its own Evans figures agree.
 
 Sizes (one thread per run):
@@ -69,6 +69,8 @@ def parse():
     ap.add_argument("--sigma-c", help="sigma_c [Pa]: one value for both rocks or 2D,3D (default: the include's header)")
     ap.add_argument("--friction-angle", type=float, help="phi [deg] of the 2D rock for Nishimatsu (default: the "
                     "header's, else derived from sigma_c and sigma_t by the paper's formula)")
+    ap.add_argument("--phi-from", choices=("paper", "mohr-coulomb"), default="paper", help="without a phi: derive it "
+                    "from sigma_c and sigma_t by the paper's arctan formula (default) or Mohr-Coulomb's asin")
     ap.add_argument("--jobs", type=int, default=1, help="runs at a time, one thread each (default 1)")
     ap.add_argument("--rockdem", default=ROCKDEM, help="the program (default build/rockdem)")
     ap.add_argument("--out", help="output folder (default runs/rock-cutting-SIZE-<2D rock's name>)")
@@ -114,7 +116,7 @@ def formula(a, name, r, res):
            "--rake", repr(res["rake_angle_deg"]), "--json"]
     if name == "nishimatsu":
         cmd += ["--compressive-strength", repr(r["sigma_c"]), "--rock-tool-friction", repr(res["tool_friction"])]
-        cmd += ["--friction-angle", repr(r["phi_deg"])] if r["phi_deg"] is not None else ["--phi-from", "paper"]
+        cmd += ["--friction-angle", repr(r["phi_deg"])] if r["phi_deg"] is not None else ["--phi-from", a.phi_from]
     p = subprocess.run(cmd, capture_output=True, text=True)
     if p.returncode != 0:
         fail(f"{' '.join(cmd)}: {p.stderr.strip()}", p.returncode)
@@ -145,6 +147,12 @@ QUANTITIES = [("mean_cutting_force", "mean F_c", 1), ("peak_cutting_force", "pea
               ("mean_chip_peak_force", "F_c before a chip", 1), ("specific_energy", "specific energy [MJ/m^3]", 1e-6)]
 
 
+def value(results, key):
+    """A figure of a run's results; NaN where the run has none (mean_chip_peak_force without a chip)."""
+    v = results.get(key)
+    return math.nan if v is None else v
+
+
 def main():
     a = parse()
     rocks = rock_strengths(a)
@@ -167,6 +175,10 @@ def main():
             ev, ni = formula(a, "evans", r, first), formula(a, "nishimatsu", r, first)
             if not math.isclose(ev["force"], first["evans_force"], rel_tol=1e-9):
                 fail(f"rockdem formula evans gives {ev['force']} N/m, the run's summary.json {first['evans_force']}", 1)
+            if r["phi_deg"] is None:  # the run's summary.json has Nishimatsu with the derived phi, too
+                own = first["nishimatsu_force" if a.phi_from == "paper" else "nishimatsu_force_mohr_coulomb"]
+                if not math.isclose(ni["force"], own, rel_tol=1e-9):
+                    fail(f"rockdem formula nishimatsu gives {ni['force']} N/m, the run's summary.json {own}", 1)
             refs["Evans (1965)"] = ev["force"]
             refs[f"Nishimatsu (1972), phi = {ni['friction_angle_deg']:.1f} deg ({ni['friction_angle_source']})"] = ni["force"]
         else:
@@ -182,23 +194,28 @@ def main():
                   "| quantity | DEM | " + " | ".join(f"DEM / {k}" for k in refs) + " |",
                   "|---|---|" + "---|" * len(refs)]
         for key, head, s in QUANTITIES:
-            v = [x.get(key, math.nan) for x in runs]
+            v = [value(x, key) for x in runs]
+            if key == "mean_chip_peak_force":  # over the runs that had a chip
+                v = [x for x in v if not math.isnan(x)] or [math.nan]
+                head += f" ({sum(value(x, key) == value(x, key) for x in runs)} runs with chips)"
             if key == "specific_energy":
                 lines.append(f"| {head} | {pm(stats(v), s)} |" + " |" * len(refs))
                 lines.append(f"| specific energy / sigma_c | {pm(stats([x / r['sigma_c'] for x in v]))} |" + " |" * len(refs))
                 continue
-            lines.append(f"| {head} [{unit}] | {pm(stats(v), scale)} | "
-                         + " | ".join(pm(stats([x / f for x in v])) for f in refs.values()) + " |")
+            # The formulas give the cutting force: the normal force is not set beside them.
+            ratios = [pm(stats([x / f for x in v])) if "cutting" in key or "chip" in key else "" for f in refs.values()]
+            lines.append(f"| {head} [{unit}] | {pm(stats(v), scale)} | " + " | ".join(ratios) + " |")
         lines += [""] + [f"- {k}: {f * scale:.4g} {unit}" for k, f in refs.items()]
         lines += [f"- failure modes: {', '.join(x['failure_mode'] for x in runs)}; chips per run: "
                   f"{', '.join(str(x['chip_count']) for x in runs)}; tool travel at the peak force [mm]: "
                   + ", ".join(f"{x['tool_travel_at_peak'] * 1e3:.2g}" for x in runs),
                   f"- wall time per run: {pm(stats([x['wall_seconds'] for x in runs]), 1, 2)} s", ""]
         for seed, x in zip(a.seeds, runs):
-            rows.append([d, seed] + [x.get(k, math.nan) for k, _, _ in QUANTITIES] + list(refs.values())[:2]
+            rows.append([d, seed] + [value(x, k) for k, _, _ in QUANTITIES] + list(refs.values())[:2]
                         + [math.nan] * (2 - len(refs)) + [r["sigma_t"], r["sigma_c"], x["depth"], x["cut_length"]])
         for label, i in (("mean", 0), ("sd", 1)):
-            rows.append([d, label] + [stats([x.get(k, math.nan) for x in runs])[i] for k, _, _ in QUANTITIES]
+            rows.append([d, label] + [stats([value(x, k) for x in runs if value(x, k) == value(x, k)] or [math.nan])[i]
+                                      for k, _, _ in QUANTITIES]
                         + ([""] * 6))
     text = "\n".join(lines)
     os.makedirs(out, exist_ok=True)
