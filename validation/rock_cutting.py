@@ -133,7 +133,7 @@ def run_one(a, out, d, r, seed):
         f"specimen.seed={seed}", f"scenario.rock_tensile_strength={r['sigma_t']!r}",
         f"scenario.rock_compressive_strength={r['sigma_c']!r}"]
     s = run_rockdem(a.rockdem, ["run", toml, "--threads", "1"] + [x for v in sets for x in ("--set", v)],
-                    os.path.join(out, f"{d}d-seed{seed}"), a.reuse)
+                    os.path.join(out, f"{d}d-seed{seed}"), a.reuse, f"\n(the scenario {toml} includes the rock {r['file']})")
     if s["status"] != "completed":
         fail(f"{out}/{d}d-seed{seed}: status {s['status']}", 1)
     res = dict(s["results"], particles=s["particles"], wall_seconds=s["wall_seconds"],

@@ -67,16 +67,17 @@ def rock_header(rock):
     return found
 
 
-def run_rockdem(rockdem, args, out, reuse=False):
+def run_rockdem(rockdem, args, out, reuse=False, about=""):
     """`rockdem ARGS --quiet --out OUT`, one OpenMP thread (OMP_NUM_THREADS=1 unless set); returns its summary.json
     (sweep.json for a sweep). With reuse, a run whose output is already in OUT is not run again. A failed run
-    exits with status 1 and the tail of its messages."""
+    exits with rockdem's status 2 (bad input) or 1 and the tail of its messages, `about` after them."""
     done = os.path.join(out, "sweep.json" if args[0] == "sweep" else "summary.json")
     if not (reuse and os.path.exists(done)):
         env = dict(os.environ, OMP_NUM_THREADS=os.environ.get("OMP_NUM_THREADS", "1"))
         p = subprocess.run([rockdem] + args + ["--quiet", "--out", out], env=env, capture_output=True, text=True)
         if p.returncode != 0:
-            fail(f"{' '.join(args)}: rockdem exited with status {p.returncode}:\n{p.stderr.strip()[-2000:]}", 1)
+            fail(f"{' '.join(args)}: rockdem exited with status {p.returncode}:\n{p.stderr.strip()[-2000:]}{about}",
+                 2 if p.returncode == 2 else 1)
     return json.load(open(done))
 
 
