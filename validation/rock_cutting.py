@@ -190,14 +190,14 @@ def main():
                   f"{tool}, {first['cut_length'] * 1e3:.3g} mm of cut, {round(stats([x['particles'] for x in runs])[0])} "
                   f"particles; sigma_t = {r['sigma_t'] / 1e6:.4g} MPa, sigma_c = {r['sigma_c'] / 1e6:.4g} MPa ({r['source']}). "
                   f"Forces in {unit}{' (per metre of tool width)' if d == 2 else ''}; mean ± sd (min-max) over "
-                  f"{len(runs)} seeds.", "",
+                  f"{len(runs)} seed{'s' if len(runs) > 1 else ''}.", "",
                   "| quantity | DEM | " + " | ".join(f"DEM / {k}" for k in refs) + " |",
                   "|---|---|" + "---|" * len(refs)]
         for key, head, s in QUANTITIES:
             v = [value(x, key) for x in runs]
             if key == "mean_chip_peak_force":  # over the runs that had a chip
                 v = [x for x in v if not math.isnan(x)] or [math.nan]
-                head += f" ({sum(value(x, key) == value(x, key) for x in runs)} runs with chips)"
+                head += f" ({sum(value(x, key) == value(x, key) for x in runs)} of {len(runs)} runs)"
             if key == "specific_energy":
                 lines.append(f"| {head} | {pm(stats(v), s)} |" + " |" * len(refs))
                 lines.append(f"| specific energy / sigma_c | {pm(stats([x / r['sigma_c'] for x in v]))} |" + " |" * len(refs))
