@@ -123,12 +123,17 @@ def formula(a, name, r, res):
     return json.loads(p.stdout)
 
 
-def run_one(a, out, d, r, seed):
-    """One run of the 2D wedge (d = 2) or the 3D pick (d = 3) on rock r: its summary.json results."""
+def scenario_file(a, out, d, r):
+    """OUT/cutting_<d>d.toml: the built-in with the rock r included (written once, before the runs start)."""
     os.makedirs(out, exist_ok=True)
     toml = os.path.join(out, f"cutting_{d}d.toml")
     with open(toml, "w") as f:
         f.write(builtin_with_rock(a.rockdem, BUILTIN[d], r["file"]))
+    return toml
+
+
+def run_one(a, out, toml, d, r, seed):
+    """One run of the 2D wedge (d = 2) or the 3D pick (d = 3) on rock r: its summary.json results."""
     sets = (REDUCED[d] if a.size == "reduced" else []) + QUIET + [
         f"specimen.seed={seed}", f"scenario.rock_tensile_strength={r['sigma_t']!r}",
         f"scenario.rock_compressive_strength={r['sigma_c']!r}"]
@@ -160,7 +165,8 @@ def main():
     out = os.path.abspath(a.out or os.path.join(ROOT, "runs", f"rock-cutting-{a.size}-{name}"))
     jobs = [(d, seed) for d in (2, 3) for seed in a.seeds]
     with concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
-        results = dict(zip(jobs, pool.map(lambda j: run_one(a, out, j[0], rocks[j[0]], j[1]), jobs)))
+        tomls = {d: scenario_file(a, out, d, rocks[d]) for d in (2, 3)}
+        results = dict(zip(jobs, pool.map(lambda j: run_one(a, out, tomls[j[0]], j[0], rocks[j[0]], j[1]), jobs)))
 
     lines, rows = [f"# Cutting a calibrated rock ({a.size} size, seeds {','.join(map(str, a.seeds))})", ""], []
     for d in (2, 3):
