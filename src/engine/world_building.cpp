@@ -15,12 +15,8 @@ template <int D>
 Index World<D>::add_material(Material m) {
     if (find_material(m.name) >= 0) throw InputError("", "materials", "material '" + m.name + "' is defined twice");
     const Index old_count = Index(materials.size());
-    InteractionTable old = interactions;
     materials.push_back(std::move(m));
-    interactions.resize(Index(materials.size()));
-    for (Index a = 0; a < old_count; ++a)
-        for (Index b = 0; b < old_count; ++b)
-            if (old.get(a, b).defined) interactions.set(a, b, old.get(a, b));
+    interactions.add_material();
     return old_count;
 }
 
@@ -119,17 +115,26 @@ Index World<D>::add_polyline(const std::string& name, const std::vector<Vec<D>>&
 }
 
 template <int D>
-long World<D>::bond_touching_pairs(real gap_tolerance) {
+long World<D>::bond_touching_pairs(real gap_tolerance, real interaction_range) {
     std::vector<std::pair<Index, Index>> pairs;
     CellGrid<D> grid;
-    grid.find_pairs(particles.position, particles.radius, gap_tolerance, pairs);
+    // d <= gamma (r_i + r_j) is a gap of at most (gamma - 1)(r_i + r_j) <= (gamma - 1) 2 r_max.
+    const real r_max = particles.size() > 0 ? *std::max_element(particles.radius.begin(), particles.radius.end()) : 0;
+    const real search_gap = interaction_range > 1 ? std::max(gap_tolerance, (interaction_range - 1) * 2 * r_max) : gap_tolerance;
+    grid.find_pairs(particles.position, particles.radius, search_gap, pairs);
     // The grid's pairs come sorted by (i, j), like the contact list: keep the bondable ones, in that order.
     std::size_t kept = 0;
     for (auto [a, b] : pairs) {
-        const ContactParams& p = interactions.get(particles.material[a], particles.material[b]);
-        if (!p.defined || (p.bond_tensile_strength <= 0 && p.bond_shear_strength <= 0)) continue;
+        const int pair = interactions.pair_index(particles.material[a], particles.material[b]);
+        if (!interactions.by_pair_index(pair).defined) continue;
+        bool bonds = false;  // the pair's model makes bonds (the brittle law: it has a bond strength)
+        interactions.with_model(pair, [&](auto model, const ContactParams& row, const auto& mp) { bonds = decltype(model)::bonds(row, mp); });
+        if (!bonds) continue;
         const real gap = norm(particles.position[b] - particles.position[a]) - particles.radius[a] - particles.radius[b];
-        if (gap > gap_tolerance) continue;
+        const real reach = interaction_range > 1
+                               ? std::max(gap_tolerance, (interaction_range - 1) * (particles.radius[a] + particles.radius[b]))
+                               : gap_tolerance;
+        if (gap > reach) continue;
         pairs[kept++] = {a, b};
     }
     pairs.resize(kept);
@@ -159,8 +164,9 @@ long World<D>::bond_pairs(const std::vector<std::pair<Index, Index>>& sorted_pai
             merged.push_back_copy(contacts, k++);
             merged.state.back() |= kBonded | kFresh;
         } else {
-            merged.push_back(a, b, interactions.pair_index(particles.material[a], particles.material[b]));
-            merged.state.back() = kBonded | kFresh;
+            const int pair = interactions.pair_index(particles.material[a], particles.material[b]);
+            merged.push_back(a, b, pair, interactions.slot_state(pair));
+            merged.state.back() |= kBonded | kFresh;
         }
         merged.bond_length.back() = norm(particles.position[b] - particles.position[a]);
         merged.shear_displacement.back() = Tangential<D>{};
@@ -185,7 +191,7 @@ template Index World<2>::add_particle(const ParticleSpec<2>& spec);
 template Index World<2>::add_wall(Wall<2> wall, std::vector<WallPrimitive<2>> prims, bool closed);
 template Index World<2>::add_plane(const std::string& name, const Vec<2>& point, const Vec<2>& normal, Index material);
 template Index World<2>::add_polyline(const std::string& name, const std::vector<Vec<2>>& points, bool closed, Index material);
-template long World<2>::bond_touching_pairs(real gap_tolerance);
+template long World<2>::bond_touching_pairs(real gap_tolerance, real interaction_range);
 template long World<2>::bond_pairs(const std::vector<std::pair<Index, Index>>& sorted_pairs);
 template void World<2>::add_bond(Index a, Index b);
 template Index World<3>::add_material(Material m);
@@ -194,7 +200,7 @@ template Index World<3>::add_particle(const ParticleSpec<3>& spec);
 template Index World<3>::add_wall(Wall<3> wall, std::vector<WallPrimitive<3>> prims, bool closed);
 template Index World<3>::add_plane(const std::string& name, const Vec<3>& point, const Vec<3>& normal, Index material);
 template Index World<3>::add_polyline(const std::string& name, const std::vector<Vec<3>>& points, bool closed, Index material);
-template long World<3>::bond_touching_pairs(real gap_tolerance);
+template long World<3>::bond_touching_pairs(real gap_tolerance, real interaction_range);
 template long World<3>::bond_pairs(const std::vector<std::pair<Index, Index>>& sorted_pairs);
 template void World<3>::add_bond(Index a, Index b);
 

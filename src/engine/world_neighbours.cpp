@@ -71,7 +71,8 @@ void World<D>::update_neighbour_list(bool force_rebuild) {
             } else if (b == old.size() ||
                        key_less(candidate_pairs_[a].first, candidate_pairs_[a].second, old.i[b], old.j[b])) {
                 const auto [i, j] = candidate_pairs_[a];
-                scratch_.push_back(i, j, interactions.pair_index(particles.material[i], particles.material[j]));
+                const int pair = interactions.pair_index(particles.material[i], particles.material[j]);
+                scratch_.push_back(i, j, pair, interactions.slot_state(pair));
                 ++a;
             } else {
                 scratch_.push_back_copy(old, b);
@@ -119,8 +120,7 @@ void World<D>::update_neighbour_list(bool force_rebuild) {
                 if (b < old.size() && old.i[b] == p && old.j[b] == q)
                     wall_scratch_.push_back_copy(old, b);
                 else
-                    wall_scratch_.push_back(p, q,
-                                            interactions.pair_index(particles.material[p], walls[pr.wall].material));
+                    wall_scratch_.push_back(p, q, interactions.pair_index(particles.material[p], walls[pr.wall].material), 0);
             }
         }
         std::swap(wall_contacts, wall_scratch_);

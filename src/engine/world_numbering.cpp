@@ -71,11 +71,9 @@ void World<D>::reorder_particles(const std::vector<Index>& order) {
     for (std::size_t k : slots_sorted_by(contacts.size(), pair_key)) {
         scratch_.push_back_copy(contacts, k);
         std::tie(scratch_.i.back(), scratch_.j.back()) = pair_key(k);
-        if (renumbered(contacts.i[k]) > renumbered(contacts.j[k])) {
-            // u_t turns round with i and j; in 2D so does t, and the spring's length along t stays.
-            if constexpr (D == 3) scratch_.shear_displacement.back() = -1.0 * scratch_.shear_displacement.back();
-            scratch_.load.back() = scratch_.load.back().swapped();
-        }
+        // Each field by its swap rule (ContactList::fields, the models' histories): u_t turns round with i and j
+        // (in 2D so does t, and the spring's length along t stays), the two torques trade places.
+        if (renumbered(contacts.i[k]) > renumbered(contacts.j[k])) scratch_.swap_ends(scratch_.size() - 1);
     }
     std::swap(contacts, scratch_);
     // Wall pairs: the particle's new index, sorted by (particle, primitive) again; nothing changes side.
