@@ -218,6 +218,7 @@ private:
     std::vector<Index> new_index_of_old_;   ///< the last renumbering
     CellGrid<D> grid_;
     std::vector<std::pair<Index, Index>> candidate_pairs_;
+    std::vector<std::ptrdiff_t> slot_source_;  ///< the rebuild's map of new slots to old ones (update_neighbour_list)
     ContactList<D> scratch_;       ///< the particle-pair list being rebuilt (afterwards: the previous one)
     ContactList<D> wall_scratch_;  ///< the same for the wall pairs, so that each keeps a buffer of its own size
     std::vector<Vec<D>> position_at_build_;

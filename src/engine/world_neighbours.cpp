@@ -58,26 +58,32 @@ void World<D>::update_neighbour_list(bool force_rebuild) {
     // Particle pairs: the grid's candidates, merged with the old list so that each pair keeps its history;
     // intact bonds stay whatever their gap (a bond is topology).
     grid_.find_pairs(particles.position, particles.radius, skin_, candidate_pairs_);
-    scratch_.clear();
     {
+        // The slot of the old list that each slot of the new one continues, or -1 - a for candidate a (a fresh slot).
         std::size_t a = 0, b = 0;
         const auto& old = contacts;
         auto key_less = [](Index i1, Index j1, Index i2, Index j2) { return i1 < i2 || (i1 == i2 && j1 < j2); };
+        slot_source_.clear();
         while (a < candidate_pairs_.size() || b < old.size()) {
             if (a == candidate_pairs_.size() ||
                 (b < old.size() && key_less(old.i[b], old.j[b], candidate_pairs_[a].first, candidate_pairs_[a].second))) {
-                if (old.bonded(b)) scratch_.push_back_copy(old, b);
+                if (old.bonded(b)) slot_source_.push_back(std::ptrdiff_t(b));
                 ++b;
             } else if (b == old.size() ||
                        key_less(candidate_pairs_[a].first, candidate_pairs_[a].second, old.i[b], old.j[b])) {
-                const auto [i, j] = candidate_pairs_[a];
-                const int pair = interactions.pair_index(particles.material[i], particles.material[j]);
-                scratch_.push_back(i, j, pair, interactions.slot_state(pair));
+                slot_source_.push_back(-1 - std::ptrdiff_t(a));
                 ++a;
             } else {
-                scratch_.push_back_copy(old, b);
+                slot_source_.push_back(std::ptrdiff_t(b));
                 ++a, ++b;
             }
+        }
+        scratch_.assemble_from(old, slot_source_);
+        for (std::size_t k = 0; k < slot_source_.size(); ++k) {
+            if (slot_source_[k] >= 0) continue;
+            const auto [i, j] = candidate_pairs_[std::size_t(-1 - slot_source_[k])];
+            const int pair = interactions.pair_index(particles.material[i], particles.material[j]);
+            scratch_.i[k] = i, scratch_.j[k] = j, scratch_.pair[k] = pair, scratch_.state[k] = interactions.slot_state(pair);
         }
         std::swap(contacts, scratch_);
     }

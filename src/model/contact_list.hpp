@@ -141,6 +141,19 @@ struct ContactList {
         if ((used_ | o.used_) != used_) adopt(used_ | o.used_);
         visit([&](const auto& f, auto& mine, const auto& theirs) { (mine.*f.array).push_back((theirs.*f.array)[k]); }, *this, o);
     }
+    /// Make this list `source.size()` slots long, slot k a copy of o's slot source[k] with all its history, or a fresh
+    /// slot where source[k] < 0 (its ends, material pair and state bits for the caller to set). One pass per field:
+    /// what a neighbour-list rebuild does with the old list, without a push_back per field and slot.
+    void assemble_from(const ContactList& o, const std::vector<std::ptrdiff_t>& source) {
+        if ((used_ | o.used_) != used_) adopt(used_ | o.used_);
+        const std::size_t n = source.size();
+        visit([&](const auto& f, auto& mine, const auto& theirs) {
+            auto& out = mine.*f.array;
+            const auto& in = theirs.*f.array;
+            out.resize(n);
+            for (std::size_t k = 0; k < n; ++k) out[k] = source[k] >= 0 ? in[std::size_t(source[k])] : f.fresh;
+        }, *this, o);
+    }
     /// Slot k's two ends trade places (i and j swapped to keep i < j): each field by its swap rule.
     void swap_ends(std::size_t k) {
         for_each_field([&](const auto& f, auto& owner) {
