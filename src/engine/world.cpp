@@ -295,7 +295,7 @@ long World<D>::compute_pair_forces(const PairArrays<D>& arrays, std::size_t begi
             ++breaks;
         }
     }
-    if (contacts.used_groups() != (1u << model_number<Brittle>())) breaks += compute_model_pair_forces(begin, end);
+    if (contacts.holds_other_models()) breaks += compute_model_pair_forces(begin, end);
     return breaks;
 }
 

@@ -93,6 +93,8 @@ struct ContactList {
     /// Whether the list holds model number m's history (always for the brittle law, which has none) and the couples.
     bool uses_model(std::size_t m) const { return used_ & (1u << m); }
     bool uses_couple() const { return used_ & kCoupleBit; }
+    /// Whether the list holds slots of a model other than the paper's brittle law (their slots carry kOtherModel).
+    bool holds_other_models() const { return (used_ & ~kCoupleBit) != (1u << model_number<Brittle>()); }
     /// From now on the list holds model number m's history (and, in 3D, the couples if m carries a moment), every
     /// existing slot with the fresh values.
     void use_model(std::size_t m) {
