@@ -50,7 +50,9 @@ public:
         if constexpr (!std::is_same_v<typename M::Parameters, ContactParams>) {
             auto& t = std::get<model_number<M>()>(models_);
             if (t.size() != table_.size()) t.assign(table_.size(), typename M::Parameters{});
-            t[index(a, b)] = mp, t[index(b, a)] = mp;
+            typename M::Parameters stored = mp;
+            if constexpr (requires { M::prepared(mp); }) stored = M::prepared(mp);  // its derived constants
+            t[index(a, b)] = stored, t[index(b, a)] = stored;
         }
     }
     const ContactParams& get(int a, int b) const { return table_[index(a, b)]; }

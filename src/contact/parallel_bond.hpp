@@ -58,6 +58,7 @@ struct ParallelBondParams {
     real bond_tensile_strength = 0.0;   ///< sigma_c, tensile strength of the patch [Pa]
     real bond_cohesion = 0.0;           ///< c, shear strength at zero normal stress [Pa]
     real bond_friction_angle = 0.0;     ///< phi [rad] (the file gives degrees, in [0, 90))
+    real bond_friction_tangent = 0.0;   ///< tan(phi), derived from phi by ParallelBond::prepared (InteractionTable::set_model)
     real moment_contribution = 1.0;     ///< beta in [0, 1]: the share of the moments in the rim stresses
 };
 
@@ -149,17 +150,9 @@ inline BondStress bond_stress(const ParallelBondParams& p, const BondSection& s,
     return t;
 }
 
-/// tan(phi), remembered per thread for the last angle asked for: every pair of a material pair has the same phi,
-/// and a tangent costs as much as the rest of the bond's stresses. A pure function all the same.
-inline real friction_tangent(real friction_angle) {
-    thread_local real angle = 0, tangent = 0;
-    if (friction_angle != angle) angle = friction_angle, tangent = std::tan(friction_angle);
-    return tangent;
-}
-
 /// Whether tau > c - sigma_n tan(phi), sigma_n tension positive: PC2004's shear strength.
-inline bool exceeds_shear_strength(const BondStress& s, real cohesion, real friction_angle) {
-    return s.shear > cohesion - s.normal * friction_tangent(friction_angle);
+inline bool exceeds_shear_strength(const BondStress& s, real cohesion, real friction_tangent) {
+    return s.shear > cohesion - s.normal * friction_tangent;
 }
 
 /// What the parallel bond returns for one pair.
@@ -227,7 +220,7 @@ inline ParallelBondUpdate<D> parallel_bond_contact(const ParallelBondParams& p, 
     }
     const BondStress stress = bond_stress<D>(p, sec, bond);
     const bool tensile_break = stress.tensile > strength_factor * p.bond_tensile_strength;
-    const bool shear_break = exceeds_shear_strength(stress, strength_factor * p.bond_cohesion, p.bond_friction_angle);
+    const bool shear_break = exceeds_shear_strength(stress, strength_factor * p.bond_cohesion, p.bond_friction_tangent);
     c.response.stress = stress;
     if (tensile_break || shear_break) {  // the paper's bond's break (Eq. 14), with the bond's trial forces logged
         const ContactUpdate<D> f =
@@ -274,6 +267,11 @@ inline real parallel_bond_energy(const ParallelBondParams& p, real r_i, real r_j
 struct ParallelBond {
     static constexpr const char* name = "parallel_bond";
     using Parameters = ParallelBondParams;
+    /// The parameters with their derived constants (tan phi), as the interaction table keeps them.
+    static Parameters prepared(Parameters p) {
+        p.bond_friction_tangent = std::tan(p.bond_friction_angle);
+        return p;
+    }
     /// The bond's history per slot, beside the slot's u_t, state and F_n (model/contact_list.hpp): the arrays of
     /// ParallelBondHistory, with their swap rules (a renumbering trades the pair's ends: the normal and the relative
     /// motion turn round). Fb_n and the twist are symmetric; the bending moment acts on the other end (negated); the

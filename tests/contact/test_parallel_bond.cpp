@@ -37,7 +37,7 @@ ParallelBondParams params(real beta = 1.0, real lambda = 1.0) {
     p.bond_cohesion = kCohesion;
     p.bond_friction_angle = kPhiDeg * std::numbers::pi / 180;
     p.moment_contribution = beta;
-    return p;
+    return rockdem::ParallelBond::prepared(p);
 }
 
 template <int D>
@@ -259,11 +259,12 @@ TYPED_TEST(ParallelBond, ShearEnvelopeAtTwoCompressiveStressesAndOneTensile) {
 }
 
 TYPED_TEST(ParallelBond, EachPairHasTheShearStrengthOfItsOwnFrictionAngle) {
-    // Pairs of two interactions, phi = 30 and 10 deg, one after the other (the tangent is remembered per angle):
+    // Pairs of two interactions, phi = 30 and 10 deg, one after the other:
     // at sigma_n = -20 MPa each holds just below its own c - sigma_n tan(phi) and breaks just above.
     constexpr int D = TypeParam::value;
     ParallelBondParams other = params();
     other.bond_friction_angle = 10 * std::numbers::pi / 180;
+    other = rockdem::ParallelBond::prepared(other);
     for (int round = 0; round < 2; ++round)
         for (const ParallelBondParams& p : {params(), other, params()})
             for (const real f : {kBelow, kAbove}) {

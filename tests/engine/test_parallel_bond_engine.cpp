@@ -37,7 +37,7 @@ ParallelBondParams bond_params(real contact_kn = 1e9) {
     p.bond_cohesion = 1e12;
     p.bond_friction_angle = 30 * std::numbers::pi / 180;
     p.moment_contribution = 1.0;
-    return p;
+    return ParallelBond::prepared(p);
 }
 
 /// A world of one material ("rock", `density`, damping alpha) whose rock-rock pair is the parallel bond p.
